@@ -1,0 +1,15 @@
+file(GLOB SLOSH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM SLOSH_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+add_library(slosh_app_lib STATIC ${SLOSH_APP_SOURCES})
+target_include_directories(slosh_app_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(slosh_app_lib PUBLIC slosh::sim nlohmann_json::nlohmann_json CLI11::CLI11
+                      PRIVATE slosh_warnings)
+if(SLOSH_WITH_RENDER)
+  target_link_libraries(slosh_app_lib PUBLIC slosh::render)
+  target_compile_definitions(slosh_app_lib PUBLIC SLOSH_WITH_RENDER=1)
+endif()
+target_compile_definitions(slosh_app_lib PUBLIC SLOSH_VERSION="${PROJECT_VERSION}")
+
+add_executable(slosh main.cpp)
+target_link_libraries(slosh PRIVATE slosh_app_lib slosh_warnings)
+set_target_properties(slosh PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

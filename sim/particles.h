@@ -1,0 +1,37 @@
+// Particle state as structure-of-arrays, tank frame, SI units.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace slosh {
+
+// Wall particles take part in the pressure solve; dummy particles behind them only complete the
+// number density of the particles near the wall.
+enum class Kind : std::uint8_t { Fluid = 0, Wall = 1, Dummy = 2, Solid = 3 };
+
+struct ParticleState {
+  Eigen::Matrix2Xd x;  // m
+  Eigen::Matrix2Xd v;  // m/s
+  Eigen::VectorXd p;   // Pa
+  Eigen::VectorXd n;   // number density (Eq. 4)
+  std::vector<Kind> kind;
+  Eigen::VectorXd spacing;  // m, the particle's own size (solid may be finer than l0)
+  Eigen::VectorXd stress;   // Pa, von Mises stress of solid particles, 0 elsewhere
+  Eigen::VectorXi broken;   // broken bonds per particle, 0 elsewhere
+
+  Eigen::Index size() const { return x.cols(); }
+  void resize(Eigen::Index count) {
+    x.setZero(2, count);
+    v.setZero(2, count);
+    p.setZero(count);
+    n.setZero(count);
+    kind.assign(static_cast<std::size_t>(count), Kind::Fluid);
+    spacing.setZero(count);
+    stress.setZero(count);
+    broken.setZero(count);
+  }
+};
+
+}  // namespace slosh

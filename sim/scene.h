@@ -1,0 +1,82 @@
+// Scene description: everything a run needs, in SI units, tank frame (origin at the inner
+// bottom-left corner, y up). Filled by the scene loader (app/), read-only for the solver.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace slosh {
+
+struct Rect {
+  Eigen::Vector2d min{0, 0}, max{0, 0};
+};
+
+enum class Side { Bottom, Top, Left, Right };
+
+struct SolidDesc {
+  Rect rect;
+  double density = 1100.0;         // kg/m^3
+  double youngs_modulus = 4.0e6;   // Pa
+  double poisson_ratio = 0.49;
+  std::vector<Side> clamp;         // sides held fixed to the tank
+  std::optional<double> break_strain;  // (l - l0)/l0 at which a bond breaks; none = unbreakable
+  double spacing_ratio = 0.5;      // solid particle spacing / l0 (finer than the fluid's)
+};
+
+enum class TurbulenceModel { Laminar, Smagorinsky };
+enum class PressureSource { Density, Mixed };  // Eq. 8 | Eq. 34
+enum class PressureSolverKind { Cholmod, Cg };
+
+struct SceneDesc {
+  std::string name = "scene";
+  double gravity = 9.81;  // m/s^2
+
+  // resolution
+  double l0 = 0.004;        // m, fluid particle spacing
+  double re_factor = 2.1;   // re = re_factor * l0
+  double beta = 0.97;       // free-surface threshold on n*/n0
+
+  // time
+  double t_end = 1.0;                // s
+  std::optional<double> fixed_dt;    // s; none = adaptive
+  double courant = 0.2;              // adaptive: dt <= courant * l0 / |v|max
+  double dt_max = 1.0e-3;            // s, adaptive upper bound
+
+  // tank
+  double tank_width = 0.609;   // m
+  double tank_height = 0.345;  // m
+  bool tank_moving = false;
+  double roll_amplitude_deg = 4.0;  // Eq. 32 theta_max
+  double roll_period = 1.4;         // s
+
+  // fluid
+  double density = 917.0;     // kg/m^3
+  double viscosity = 5.0e-5;  // m^2/s, kinematic
+  std::vector<Rect> fluid_blocks;
+  double surface_wave_amplitude = 0.0;  // m, initial free-surface a*cos(mode*pi*x/W)
+  int surface_wave_mode = 1;
+
+  std::vector<Rect> walls;  // extra fixed wall rectangles
+  std::vector<SolidDesc> solids;
+
+  // models
+  TurbulenceModel turbulence = TurbulenceModel::Laminar;
+  double smagorinsky_cs = 0.12;
+  double filter_width_factor = 1.0;  // Delta = factor * l0
+  PressureSource pressure_source = PressureSource::Density;
+  double pressure_gamma = 0.01;  // Eq. 34 relaxation
+  PressureSolverKind pressure_solver = PressureSolverKind::Cholmod;
+  double cg_tolerance = 1e-8;
+  double collision_distance = 0.5;   // in units of l0 (Eqs. 28-31)
+  double collision_restitution = 0.2;
+
+  // output
+  double probe_interval = 0.01;     // s
+  double snapshot_interval = 1.0 / 30.0;  // s (one rendered frame each)
+  double pressure_sensor_y = 0.015;  // m above the tank bottom, right wall
+  bool dam_break_front = false;      // write front_x
+};
+
+}  // namespace slosh

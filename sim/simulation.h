@@ -1,0 +1,56 @@
+// The MPS-FSI time step (paper Fig. 1) and the state it advances. Solved in the tank frame; the
+// roll of Eq. 32 enters as fictitious body forces (tank_motion.h).
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "particles.h"
+#include "probes.h"
+#include "scene.h"
+
+namespace slosh {
+
+// Thrown by step() when the run cannot go on (solver failure, particles escaping, NaN).
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ParticleCounts {
+  long fluid = 0, solid = 0, wall = 0, dummy = 0;
+};
+
+struct StageTimings {  // accumulated wall seconds per stage
+  double neighbours = 0, explicit_forces = 0, pressure = 0, solid = 0, correction = 0;
+};
+
+class Simulation {
+ public:
+  // Throws std::invalid_argument for impossible geometry (fluid outside the tank, overlaps).
+  explicit Simulation(const SceneDesc& scene);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  void step();  // advances by dt(); throws SimulationError
+
+  double time() const;
+  double dt() const;  // the step the next step() will take
+  long steps() const;
+  double roll_deg() const;  // at time()
+  const ParticleState& state() const;
+  const SceneDesc& scene() const;
+  ParticleCounts counts() const;
+  const StageTimings& timings() const;
+  Probes probes() const;  // evaluated at time()
+  double n0() const;
+  double lambda() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace slosh

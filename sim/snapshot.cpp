@@ -1,0 +1,205 @@
+#include "snapshot.h"
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace slosh {
+namespace {
+
+struct Array {
+  std::string name, type;
+  int components;
+  std::string bytes;
+};
+
+template <typename T>
+void append(std::string& out, T value) {
+  char buf[sizeof(T)];
+  std::memcpy(buf, &value, sizeof(T));
+  out.append(buf, sizeof(T));
+}
+
+template <typename T>
+T take(const std::string& in, std::size_t& at) {
+  if (at + sizeof(T) > in.size()) throw std::runtime_error("truncated data");
+  T value;
+  std::memcpy(&value, in.data() + at, sizeof(T));
+  at += sizeof(T);
+  return value;
+}
+
+std::string attribute(const std::string& tag, const std::string& key) {
+  const std::string pat = " " + key + "=\"";
+  const auto b = tag.find(pat);
+  if (b == std::string::npos) return {};
+  const auto e = tag.find('"', b + pat.size());
+  return tag.substr(b + pat.size(), e - b - pat.size());
+}
+
+}  // namespace
+
+void write_vtp(const std::string& path, const Snapshot& snap) {
+  const ParticleState& s = snap.state;
+  const auto count = static_cast<std::size_t>(s.size());
+  std::vector<Array> point_data;
+  auto scalar = [&](const char* name, const Eigen::VectorXd& f) {
+    Array a{name, "Float32", 1, {}};
+    for (std::size_t i = 0; i < count; ++i) append(a.bytes, static_cast<float>(f[i]));
+    point_data.push_back(std::move(a));
+  };
+  Array vel{"velocity", "Float32", 3, {}};
+  for (std::size_t i = 0; i < count; ++i) {
+    append(vel.bytes, static_cast<float>(s.v(0, i)));
+    append(vel.bytes, static_cast<float>(s.v(1, i)));
+    append(vel.bytes, 0.0f);
+  }
+  point_data.push_back(std::move(vel));
+  scalar("pressure", s.p);
+  scalar("number_density", s.n);
+  scalar("spacing", s.spacing);
+  scalar("stress", s.stress);
+  Array kind{"kind", "UInt8", 1, {}};
+  for (auto k : s.kind) append(kind.bytes, static_cast<std::uint8_t>(k));
+  point_data.push_back(std::move(kind));
+  Array broken{"broken_bonds", "Int32", 1, {}};
+  for (std::size_t i = 0; i < count; ++i) append(broken.bytes, static_cast<std::int32_t>(s.broken[i]));
+  point_data.push_back(std::move(broken));
+
+  Array points{"Points", "Float64", 3, {}};
+  for (std::size_t i = 0; i < count; ++i) {
+    append(points.bytes, s.x(0, i));
+    append(points.bytes, s.x(1, i));
+    append(points.bytes, 0.0);
+  }
+  Array conn{"connectivity", "Int64", 1, {}}, offs{"offsets", "Int64", 1, {}};
+  for (std::size_t i = 0; i < count; ++i) {
+    append(conn.bytes, static_cast<std::int64_t>(i));
+    append(offs.bytes, static_cast<std::int64_t>(i + 1));
+  }
+
+  std::ostringstream xml;
+  std::string blob;
+  auto array_tag = [&](const Array& a) {
+    xml << "<DataArray type=\"" << a.type << "\" Name=\"" << a.name << "\" NumberOfComponents=\""
+        << a.components << "\" format=\"appended\" offset=\"" << blob.size() << "\"/>\n";
+    append(blob, static_cast<std::uint64_t>(a.bytes.size()));
+    blob += a.bytes;
+  };
+  xml.precision(17);
+  xml << "<?xml version=\"1.0\"?>\n"
+      << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+         "header_type=\"UInt64\">\n<PolyData>\n<FieldData>\n"
+      << "<DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">"
+      << snap.t << "</DataArray>\n"
+      << "<DataArray type=\"Float64\" Name=\"RollDeg\" NumberOfTuples=\"1\" format=\"ascii\">"
+      << snap.roll_deg << "</DataArray>\n</FieldData>\n"
+      << "<Piece NumberOfPoints=\"" << count << "\" NumberOfVerts=\"" << count << "\">\n<PointData>\n";
+  for (const auto& a : point_data) array_tag(a);
+  xml << "</PointData>\n<Points>\n";
+  array_tag(points);
+  xml << "</Points>\n<Verts>\n";
+  array_tag(conn);
+  array_tag(offs);
+  xml << "</Verts>\n</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";
+
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out << xml.str();
+  out.write(blob.data(), static_cast<std::streamsize>(blob.size()));
+  out << "\n</AppendedData>\n</VTKFile>\n";
+  if (!out) throw std::runtime_error("write failed: " + path);
+}
+
+Snapshot read_vtp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto data_start = text.find("<AppendedData");
+  const auto underscore = text.find('_', data_start);
+  if (data_start == std::string::npos || underscore == std::string::npos)
+    throw std::runtime_error(path + ": not a slosh .vtp snapshot (no appended data)");
+  const std::string header = text.substr(0, data_start);
+  const std::size_t base = underscore + 1;
+
+  Snapshot snap;
+  auto field = [&](const char* name) {
+    const auto at = header.find("Name=\"" + std::string(name) + "\"");
+    if (at == std::string::npos) return 0.0;
+    const auto gt = header.find('>', at);
+    return std::stod(header.substr(gt + 1));
+  };
+  snap.t = field("TimeValue");
+  snap.roll_deg = field("RollDeg");
+  const auto piece = header.find("<Piece");
+  if (piece == std::string::npos) throw std::runtime_error(path + ": no <Piece>");
+  const auto count = std::stoul(attribute(header.substr(piece, 200), "NumberOfPoints"));
+  ParticleState& s = snap.state;
+  s.resize(static_cast<Eigen::Index>(count));
+
+  std::size_t pos = piece;
+  while ((pos = header.find("<DataArray", pos)) != std::string::npos) {
+    const auto end = header.find('>', pos);
+    const std::string tag = header.substr(pos, end - pos);
+    pos = end;
+    const std::string off = attribute(tag, "offset");
+    if (off.empty()) continue;
+    std::size_t at = base + std::stoull(off);
+    const auto bytes = take<std::uint64_t>(text, at);
+    if (at + bytes > text.size()) throw std::runtime_error(path + ": truncated array");
+    const std::string name = attribute(tag, "Name");
+    for (std::size_t i = 0; i < count; ++i) {
+      if (name == "Points") {
+        s.x(0, i) = take<double>(text, at);
+        s.x(1, i) = take<double>(text, at);
+        take<double>(text, at);
+      } else if (name == "velocity") {
+        s.v(0, i) = take<float>(text, at);
+        s.v(1, i) = take<float>(text, at);
+        take<float>(text, at);
+      } else if (name == "pressure") {
+        s.p[i] = take<float>(text, at);
+      } else if (name == "number_density") {
+        s.n[i] = take<float>(text, at);
+      } else if (name == "spacing") {
+        s.spacing[i] = take<float>(text, at);
+      } else if (name == "stress") {
+        s.stress[i] = take<float>(text, at);
+      } else if (name == "kind") {
+        s.kind[i] = static_cast<Kind>(take<std::uint8_t>(text, at));
+      } else if (name == "broken_bonds") {
+        s.broken[i] = take<std::int32_t>(text, at);
+      } else {
+        break;
+      }
+    }
+  }
+  return snap;
+}
+
+void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out.precision(10);
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [t, file] : entries)
+    out << "<DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << file << "\"/>\n";
+  out << "</Collection>\n</VTKFile>\n";
+}
+
+std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::vector<std::pair<double, std::string>> entries;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find("<DataSet") == std::string::npos) continue;
+    entries.emplace_back(std::stod(attribute(line, "timestep")), attribute(line, "file"));
+  }
+  return entries;
+}
+
+}  // namespace slosh

@@ -1,0 +1,26 @@
+// Particle snapshots as VTK PolyData (.vtp, raw appended binary) with a .pvd series file, so
+// ParaView opens a run; read back by `slosh render`.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "particles.h"
+
+namespace slosh {
+
+struct Snapshot {
+  double t = 0;         // s
+  double roll_deg = 0;  // tank roll angle at t
+  ParticleState state;
+};
+
+// Throws std::runtime_error when the file cannot be written or read.
+void write_vtp(const std::string& path, const Snapshot& snap);
+Snapshot read_vtp(const std::string& path);
+// entries: (time, file name relative to the .pvd)
+void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries);
+std::vector<std::pair<double, std::string>> read_pvd(const std::string& path);
+
+}  // namespace slosh
