@@ -1,2 +1,133 @@
-// Placeholder until the command line lands.
-int main() { return 0; }
+// The slosh command: `slosh run SCENE.json ...` simulates and writes a run directory,
+// `slosh render RUN_DIR ...` turns a run directory into frames and a video.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "run_driver.h"
+#include "scene_loader.h"
+
+#if __has_include(<omp.h>)
+#include <omp.h>
+#define SLOSH_HAVE_OMP 1
+#endif
+
+#if defined(SLOSH_WITH_RENDER) && __has_include("render_command.h")
+#include "render_command.h"
+#define SLOSH_HAVE_RENDER 1
+#endif
+
+namespace {
+
+constexpr const char* kNoRenderer =
+    "slosh was built without the renderer (SLOSH_WITH_RENDER off or render/ missing): no frames "
+    "or video. Install libosmesa6-dev libglm-dev libstb-dev ffmpeg and rebuild.";
+
+#ifdef SLOSH_HAVE_RENDER
+int render(const std::string& run_dir, const std::string& field, const std::string& frame) {
+  slosh::RenderRequest request;
+  if (!field.empty()) request.field = field;
+  if (!frame.empty()) request.frame = frame;
+  return slosh::render_run(run_dir, request);
+}
+#endif
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"slosh: 2D MPS-FSI sloshing simulator (Yang et al. 2018) for a rolling tank with an "
+               "elastic baffle, with a headless renderer."};
+  app.require_subcommand(1);
+
+  CLI::App* run = app.add_subcommand("run", "simulate a scene; writes run.json, probes.csv, "
+                                            "snapshots/ and (unless --no-render) frames/ and "
+                                            "video.mp4");
+  std::string scene_file, out_dir;
+  std::vector<std::string> sets;
+  bool no_render = false;
+  int threads = 0;
+  run->add_option("scene", scene_file, "scene file (JSON; keys in scenes/README.md)")
+      ->required()
+      ->type_name("SCENE.json");
+  run->add_option("--out,-o", out_dir, "run directory (default: out/<scene name>)")
+      ->type_name("DIR");
+  run->add_option("--set", sets,
+                  "override a scene value by its dotted path, SI units: --set time.end=2 (s), "
+                  "--set solids.0.youngs_modulus=5e5 (Pa), --set solids=[], "
+                  "--set tank.motion=null; the value is JSON where it parses, else a string; "
+                  "repeatable")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  run->add_flag("--no-render", no_render, "skip frames and video (snapshots are still written)");
+  run->add_option("--threads,-j", threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("N");
+
+  CLI::App* rend = app.add_subcommand("render", "draw the frames and video.mp4 of a run directory");
+  std::string run_dir, field, frame;
+  rend->add_option("run_dir", run_dir, "run directory written by `slosh run`")
+      ->required()
+      ->type_name("RUN_DIR");
+  rend->add_option("--field", field,
+                   "colour by: pressure (Pa), stress (solid von Mises, Pa) or speed (m/s); "
+                   "default: the scene's render.field")
+      ->check(CLI::IsMember({"pressure", "stress", "speed"}))
+      ->type_name("F");
+  rend->add_option("--frame", frame,
+                   "lab: the tank rolls on screen; tank: drawn in the tank frame; default: the "
+                   "scene's render.frame")
+      ->check(CLI::IsMember({"lab", "tank"}))
+      ->type_name("FRAME");
+
+  CLI::App* schema = app.add_subcommand("schema", "print every scene key as a Markdown table");
+  schema->group("");  // a maintenance tool for scenes/README.md, kept out of the help
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : slosh::app::kExitBadInput;
+  }
+
+  if (*schema) {
+    std::cout << slosh::app::schema_markdown();
+    return 0;
+  }
+
+  if (*rend) {
+#ifdef SLOSH_HAVE_RENDER
+    return render(run_dir, field, frame);
+#else
+    std::cerr << "slosh: " << kNoRenderer << '\n';
+    return 1;
+#endif
+  }
+
+  slosh::app::LoadedScene scene;
+  try {
+    scene = slosh::app::load_scene(scene_file, sets);
+  } catch (const slosh::app::SceneError& e) {
+    std::cerr << "slosh: " << e.what() << '\n';
+    return slosh::app::kExitBadInput;
+  }
+
+#ifdef SLOSH_HAVE_OMP
+  if (threads > 0) omp_set_num_threads(threads);
+#endif
+
+  slosh::app::RunOptions options;
+  options.out_dir = out_dir;
+  options.threads = threads;
+  options.progress_tty = isatty(STDERR_FILENO) != 0;
+  if (!no_render) {
+#ifdef SLOSH_HAVE_RENDER
+    options.render = [](const std::string& dir) { return render(dir, "", ""); };
+#else
+    std::cerr << "slosh: " << kNoRenderer << " Writing the snapshots only.\n";
+#endif
+  }
+  return slosh::app::run_scene(scene, options, std::cerr);
+}

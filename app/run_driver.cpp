@@ -1,0 +1,332 @@
+#include "run_driver.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <ostream>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include "simulation.h"
+#include "snapshot.h"
+
+#ifndef SLOSH_VERSION
+#define SLOSH_VERSION "unknown"
+#endif
+
+namespace slosh::app {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+std::string duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  char buf[40];
+  const long n = std::lround(s);
+  if (n >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", n / 3600, n / 60 % 60);
+  else if (n >= 60)
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", n / 60, n % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lds", n);
+  return buf;
+}
+
+// Written to a temporary file and renamed, so a crash never leaves half a file behind.
+void write_atomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+class Progress {
+ public:
+  Progress(double t_end, bool tty, std::ostream& log)
+      : t_end_(t_end), tty_(tty), log_(log), start_(Clock::now()), last_(start_) {}
+
+  void update(double t, long steps) {
+    const auto now = Clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    const double frac = std::min(1.0, t / t_end_);
+    if (tty_) {
+      if (since < 0.2) return;  // redraw a few times a second, not every step
+      draw(t, steps, frac, now);
+    } else {
+      const int decile = static_cast<int>(frac * 10);
+      if (decile <= last_decile_ && since < 30) return;
+      last_decile_ = std::max(decile, last_decile_);
+      draw(t, steps, frac, now);
+    }
+    last_ = now;
+  }
+
+  void finish(double t, long steps) {
+    const double frac = std::min(1.0, t / t_end_);
+    if (tty_ || static_cast<int>(frac * 10) > last_decile_) draw(t, steps, frac, Clock::now());
+    if (tty_) log_ << '\n';
+    log_.flush();
+  }
+
+ private:
+  void draw(double t, long steps, double frac, Clock::time_point now) {
+    const double wall = std::chrono::duration<double>(now - start_).count();
+    const double rate = wall > 0 ? steps / wall : 0;
+    const double eta = frac > 0 ? wall * (1 - frac) / frac : NAN;
+    char line[200];
+    if (tty_) {
+      constexpr int kWidth = 30;
+      const int fill = static_cast<int>(frac * kWidth);
+      const std::string bar = std::string(fill, '#') + std::string(kWidth - fill, '-');
+      std::snprintf(line, sizeof line, "\r%5.1f%% [%s] t %.3f / %.3f s  %.0f steps/s  ETA %s   ",
+                    100 * frac, bar.c_str(), t, t_end_, rate, duration(eta).c_str());
+      log_ << line << std::flush;
+    } else {
+      std::snprintf(line, sizeof line,
+                    "slosh: %5.1f%%  t = %.3f / %.3f s  %ld steps  %.0f steps/s  ETA %s\n",
+                    100 * frac, t, t_end_, steps, rate, duration(eta).c_str());
+      log_ << line << std::flush;
+    }
+  }
+
+  double t_end_;
+  bool tty_;
+  std::ostream& log_;
+  Clock::time_point start_, last_;
+  int last_decile_ = 0;
+};
+
+// Output times t_k = k * interval; crossing one emits it (one row even if a step skips several).
+class OutputClock {
+ public:
+  explicit OutputClock(double interval) : interval_(interval) {}
+  bool due(double t) const { return t >= next_ * interval_ - 1e-9 * interval_; }
+  void advance(double t) {
+    next_ = std::max(next_ + 1, static_cast<long>(std::floor(t / interval_ + 1e-9)) + 1);
+  }
+
+ private:
+  double interval_;
+  long next_ = 0;
+};
+
+struct RunRecord {
+  json scene;
+  std::string scene_file;
+  int threads = 0;
+  std::string status = "running";
+  std::optional<std::string> error;
+  double wall_s = 0;
+  long steps = 0;
+  double simulated_s = 0;
+  ParticleCounts counts;
+  StageTimings stages;
+  double n0 = 0, lambda = 0;
+  long snapshots = 0, probe_rows = 0;
+  std::string render = "pending";
+
+  json to_json() const {
+    json j;
+    j["version"] = SLOSH_VERSION;
+    j["scene_file"] = scene_file;
+    j["scene"] = scene;
+    j["status"] = status;
+    j["error"] = error ? json(*error) : json(nullptr);
+    j["timing"] = {{"wall_s", wall_s},
+                   {"steps", steps},
+                   {"simulated_s", simulated_s},
+                   {"stages_s",
+                    {{"neighbours", stages.neighbours},
+                     {"explicit_forces", stages.explicit_forces},
+                     {"pressure", stages.pressure},
+                     {"solid", stages.solid},
+                     {"correction", stages.correction}}}};
+    // wall counts the dummy particles behind the walls too; dummy says how many of them
+    j["particles"] = {{"fluid", counts.fluid},
+                      {"solid", counts.solid},
+                      {"wall", counts.wall + counts.dummy},
+                      {"dummy", counts.dummy}};
+    j["n0"] = n0;
+    j["lambda"] = lambda;
+    j["threads"] = threads;
+    j["outputs"] = {{"probes", "probes.csv"},
+                    {"probe_rows", probe_rows},
+                    {"snapshots", "snapshots/particles.pvd"},
+                    {"snapshot_count", snapshots},
+                    {"render", render}};
+    return j;
+  }
+};
+
+}  // namespace
+
+std::string default_run_dir(const LoadedScene& scene) {
+  return (fs::path("out") / scene.desc.name).string();
+}
+
+std::string probes_header(bool front) {
+  std::string h = "t,roll_deg,tip_dx,tip_dy,wave_right,wave_left,p_right,broken_bonds,kinetic_energy";
+  if (front) h += ",front_x";
+  return h;
+}
+
+std::string probes_row(const Probes& p, double t, bool front) {
+  auto opt = [](const std::optional<double>& v) { return v ? number(*v) : std::string(); };
+  std::string r = number(t) + ',' + number(p.roll_deg) + ',' + opt(p.tip_dx) + ',' +
+                  opt(p.tip_dy) + ',' + number(p.wave_right) + ',' + number(p.wave_left) + ',' +
+                  number(p.p_right) + ',' + std::to_string(p.broken_bonds) + ',' +
+                  number(p.kinetic_energy);
+  if (front) r += ',' + opt(p.front_x);
+  return r;
+}
+
+int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream& log) {
+  const SceneDesc& desc = scene.desc;
+  const fs::path dir = options.out_dir.empty() ? fs::path(default_run_dir(scene))
+                                               : fs::path(options.out_dir);
+
+  // build the particles first: a scene the solver rejects leaves no run directory behind
+  std::optional<Simulation> sim;
+  try {
+    sim.emplace(desc);
+  } catch (const std::invalid_argument& e) {
+    log << "slosh: " << scene.file << ": invalid scene: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    log << "slosh: " << scene.file << ": setting up the simulation failed: " << e.what() << '\n';
+    return kExitSimulationFailed;
+  }
+
+  const fs::path snap_dir = dir / "snapshots";
+  try {
+    fs::create_directories(snap_dir);
+    // stale snapshots of an earlier run in the same directory would join the new series
+    for (const auto& entry : fs::directory_iterator(snap_dir)) {
+      const std::string f = entry.path().filename().string();
+      if (f.rfind("particles_", 0) == 0 && entry.path().extension() == ".vtp") fs::remove(entry);
+    }
+  } catch (const fs::filesystem_error& e) {
+    log << "slosh: cannot create the run directory " << dir << ": " << e.what() << '\n';
+    return kExitBadInput;
+  }
+
+  RunRecord rec;
+  rec.scene = scene.resolved;
+  rec.scene_file = scene.file;
+  rec.threads = options.threads;
+  rec.counts = sim->counts();
+  rec.n0 = sim->n0();
+  rec.lambda = sim->lambda();
+  rec.render = options.render ? "pending" : "skipped";
+  const fs::path run_json = dir / "run.json";
+  auto save_record = [&]() { write_atomic(run_json, rec.to_json().dump(2) + "\n"); };
+
+  const auto start = Clock::now();
+  auto sync = [&]() {
+    rec.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+    rec.steps = sim->steps();
+    rec.simulated_s = sim->time();
+    rec.stages = sim->timings();
+  };
+
+  std::ofstream probes;
+  std::vector<std::pair<double, std::string>> series;
+  OutputClock probe_clock(desc.probe_interval), snap_clock(desc.snapshot_interval);
+
+  auto emit = [&]() {
+    const double t = sim->time();
+    if (probe_clock.due(t)) {
+      probes << probes_row(sim->probes(), t, desc.dam_break_front) << '\n';
+      probes.flush();  // a crash keeps every row written so far
+      if (!probes) throw std::runtime_error("cannot write " + (dir / "probes.csv").string());
+      ++rec.probe_rows;
+      probe_clock.advance(t);
+    }
+    if (snap_clock.due(t)) {
+      char name[40];
+      std::snprintf(name, sizeof name, "particles_%06ld.vtp", rec.snapshots);
+      write_vtp((snap_dir / name).string(), Snapshot{t, sim->roll_deg(), sim->state()});
+      series.emplace_back(t, name);
+      // rewritten after each snapshot so that a crash leaves a valid series
+      const fs::path pvd = snap_dir / "particles.pvd";
+      const fs::path tmp = snap_dir / "particles.pvd.tmp";
+      write_pvd(tmp.string(), series);
+      fs::rename(tmp, pvd);
+      ++rec.snapshots;
+      snap_clock.advance(t);
+    }
+  };
+
+  const double t_end = desc.t_end;
+  Progress progress(t_end, options.progress_tty, log);
+  try {
+    save_record();
+    probes.open(dir / "probes.csv", std::ios::trunc);
+    probes << probes_header(desc.dam_break_front) << '\n';
+    if (!probes) throw std::runtime_error("cannot write " + (dir / "probes.csv").string());
+    emit();
+    while (sim->time() < t_end) {
+      const double before = sim->time();
+      sim->step();
+      if (!(sim->time() > before))  // a step that does not advance would loop forever
+        throw SimulationError("the time step did not advance (dt = " + number(sim->dt()) + " s)");
+      emit();
+      progress.update(sim->time(), sim->steps());
+    }
+  } catch (const std::exception& e) {
+    progress.finish(sim->time(), sim->steps());
+    sync();
+    rec.status = "failed";
+    rec.render = "skipped";
+    std::ostringstream msg;
+    msg << "at t = " << number(sim->time()) << " s (step " << sim->steps() << "): " << e.what();
+    rec.error = msg.str();
+    log << "slosh: " << scene.file << ": the simulation failed " << *rec.error << "\n"
+        << "slosh: what was computed up to then is in " << dir << '\n';
+    try {
+      save_record();
+    } catch (const std::exception& e2) {
+      log << "slosh: " << e2.what() << '\n';
+    }
+    return kExitSimulationFailed;
+  }
+  progress.finish(sim->time(), sim->steps());
+  sync();
+  rec.status = "ok";
+  try {
+    save_record();
+  } catch (const std::exception& e) {
+    log << "slosh: " << e.what() << '\n';
+    return kExitSimulationFailed;
+  }
+  log << "slosh: " << desc.name << ": " << rec.steps << " steps, " << number(rec.simulated_s)
+      << " s simulated in " << duration(rec.wall_s) << "; wrote " << dir << '\n';
+
+  if (!options.render) return kExitOk;
+  const int rc = options.render(dir.string());
+  rec.render = rc == 0 ? "ok" : "failed (status " + std::to_string(rc) + ")";
+  try {
+    save_record();
+  } catch (const std::exception& e) {
+    log << "slosh: " << e.what() << '\n';
+  }
+  return rc;
+}
+
+}  // namespace slosh::app

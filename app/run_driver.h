@@ -1,0 +1,35 @@
+// `slosh run`: steps a Simulation to time.end and writes the run directory (DESIGN.md section 4):
+// run.json, probes.csv, snapshots/particles_NNNNNN.vtp + particles.pvd, then frames and video
+// through the render callback.
+#pragma once
+
+#include <functional>
+#include <iosfwd>
+#include <string>
+
+#include "probes.h"
+#include "scene_loader.h"
+
+namespace slosh::app {
+
+// Exit statuses of the slosh command.
+enum ExitStatus : int { kExitOk = 0, kExitBadInput = 2, kExitSimulationFailed = 3 };
+
+struct RunOptions {
+  std::string out_dir;  // empty: out/<scene name>
+  // Called with the run directory after a successful run; returns an exit status. Empty: no
+  // frames or video (--no-render, or a build without the renderer).
+  std::function<int(const std::string& run_dir)> render;
+  int threads = 0;         // recorded in run.json; 0 = the OpenMP default (all cores)
+  bool progress_tty = false;  // true: a redrawn progress bar; false: plain lines every ~10 %
+};
+
+// Runs the scene and returns the exit status (ExitStatus, or the render callback's). Progress and
+// errors go to `log`. Whatever was computed stays on disk when the run fails.
+int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream& log);
+
+std::string default_run_dir(const LoadedScene& scene);  // out/<name>
+std::string probes_header(bool front);                  // the probes.csv header row
+std::string probes_row(const Probes& p, double t, bool front);  // one row; empty cells for nullopt
+
+}  // namespace slosh::app

@@ -1,0 +1,795 @@
+#include "scene_loader.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace slosh::app {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+SceneError::SceneError(std::string file, std::string key, const std::string& message)
+    : std::runtime_error(file + ": " + (key.empty() ? std::string() : "key \"" + key + "\": ") +
+                         message),
+      file_(std::move(file)),
+      key_(std::move(key)) {}
+
+namespace {
+
+std::string fmt_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+std::string shorten(const json& v) {
+  std::string s = v.dump();
+  if (s.size() > 80) s = s.substr(0, 77) + "...";
+  return s;
+}
+
+Bound gt(double v) { return {v, false}; }
+Bound ge(double v) { return {v, true}; }
+Bound lt(double v) { return {v, false}; }
+Bound le(double v) { return {v, true}; }
+
+// The one table of scene keys. Defaults are taken from SceneDesc / SolidDesc so the two cannot
+// drift apart; required keys (no sensible default) have none.
+std::vector<KeySpec> make_schema() {
+  const SceneDesc d{};
+  const SolidDesc sd{};
+  std::vector<KeySpec> s;
+  auto add = [&s](std::string key, KeyType type, json def, std::string unit,
+                  std::string doc) -> KeySpec& {
+    KeySpec k;
+    k.key = std::move(key);
+    k.type = type;
+    k.default_value = std::move(def);
+    k.unit = std::move(unit);
+    k.doc = std::move(doc);
+    s.push_back(std::move(k));
+    return s.back();
+  };
+  auto required = [&](std::string key, KeyType type, std::string unit,
+                      std::string doc) -> KeySpec& {
+    KeySpec& k = add(std::move(key), type, nullptr, std::move(unit), std::move(doc));
+    k.required = true;
+    return k;
+  };
+  auto rect = [&](const std::string& key, const std::string& what) {
+    add(key, KeyType::List, json::array(), "",
+        "list of " + what + ", each a rectangle {\"min\": [x, y], \"max\": [x, y]}");
+    add(key + "[]", KeyType::Section, json::object(), "", "one rectangle of " + what);
+    required(key + "[].min", KeyType::Point, "m", "lower-left corner [x, y]");
+    required(key + "[].max", KeyType::Point, "m", "upper-right corner [x, y], above and right of min");
+  };
+
+  add("extends", KeyType::String, nullptr, "",
+      "path of a base scene, relative to this file; this file's keys override the base's "
+      "(objects merged key by key, lists replaced whole); chains allowed, cycles are an error")
+      .nullable = true;
+  add("name", KeyType::String, nullptr, "",
+      "scene name, used for the default run directory out/<name>; not inherited through extends")
+      .doc += " (default: the file name without .json)";
+  add("description", KeyType::String, "", "", "free text: what the scene shows");
+  add("gravity", KeyType::Number, d.gravity, "m/s^2", "gravitational acceleration").lo = ge(0);
+
+  add("resolution", KeyType::Section, json::object(), "", "particle resolution");
+  add("resolution.l0", KeyType::Number, d.l0, "m", "fluid particle spacing").lo = gt(0);
+  {
+    KeySpec& k = add("resolution.re_factor", KeyType::Number, d.re_factor, "",
+                     "kernel radius re / l0");
+    k.lo = gt(1);
+    k.hi = le(5);
+  }
+  {
+    KeySpec& k = add("resolution.beta", KeyType::Number, d.beta, "",
+                     "free-surface threshold: a particle with n* < beta n0 is on the surface");
+    k.lo = gt(0);
+    k.hi = lt(1);
+  }
+
+  add("time", KeyType::Section, json::object(), "", "time stepping");
+  required("time.end", KeyType::Number, "s", "simulated duration").lo = gt(0);
+  {
+    KeySpec& k = add("time.fixed_dt", KeyType::Number, nullptr, "s",
+                     "fixed time step; null = adaptive (Courant number and dt_max)");
+    k.nullable = true;
+    k.lo = gt(0);
+  }
+  {
+    KeySpec& k = add("time.courant", KeyType::Number, d.courant, "",
+                     "adaptive step: dt <= courant * l0 / (max speed)");
+    k.lo = gt(0);
+    k.hi = le(1);
+  }
+  add("time.dt_max", KeyType::Number, d.dt_max, "s", "adaptive step: upper bound").lo = gt(0);
+
+  add("tank", KeyType::Section, json::object(), "", "the rectangular tank (inner size)");
+  required("tank.width", KeyType::Number, "m", "inner width").lo = gt(0);
+  required("tank.height", KeyType::Number, "m", "inner height").lo = gt(0);
+  add("tank.motion", KeyType::Section, nullptr, "",
+      "roll about the bottom mid-point, theta = amplitude sin(2 pi t / period) (Eq. 32); "
+      "null = the tank stands still")
+      .nullable = true;
+  {
+    KeySpec& k = add("tank.motion.amplitude_deg", KeyType::Number, d.roll_amplitude_deg, "deg",
+                     "roll amplitude theta_max");
+    k.lo = ge(0);
+    k.hi = lt(90);
+  }
+  add("tank.motion.period", KeyType::Number, d.roll_period, "s", "roll period T").lo = gt(0);
+
+  add("fluid", KeyType::Section, json::object(), "", "the liquid");
+  required("fluid.density", KeyType::Number, "kg/m^3", "density").lo = gt(0);
+  required("fluid.viscosity", KeyType::Number, "m^2/s", "kinematic viscosity").lo = ge(0);
+  rect("fluid.blocks", "fluid");
+  add("fluid.surface_wave", KeyType::Section, nullptr, "",
+      "initial free surface y_top + amplitude cos(mode pi x / width), for free-decay tests; "
+      "null = flat")
+      .nullable = true;
+  required("fluid.surface_wave.amplitude", KeyType::Number, "m",
+           "wave amplitude at the walls (smaller than the fill depth)");
+  add("fluid.surface_wave.mode", KeyType::Integer, d.surface_wave_mode, "",
+      "sloshing mode number n (half wavelengths across the tank)")
+      .lo = ge(1);
+
+  rect("walls", "extra fixed wall particles");
+
+  add("solids", KeyType::List, json::array(), "", "elastic bodies (the baffle)");
+  add("solids[]", KeyType::Section, json::object(), "", "one elastic rectangle");
+  required("solids[].min", KeyType::Point, "m", "lower-left corner [x, y]");
+  required("solids[].max", KeyType::Point, "m", "upper-right corner [x, y]");
+  add("solids[].density", KeyType::Number, sd.density, "kg/m^3", "density").lo = gt(0);
+  add("solids[].youngs_modulus", KeyType::Number, sd.youngs_modulus, "Pa", "Young's modulus E")
+      .lo = gt(0);
+  {
+    KeySpec& k = add("solids[].poisson_ratio", KeyType::Number, sd.poisson_ratio, "",
+                     "Poisson ratio nu");
+    k.lo = ge(0);
+    k.hi = lt(0.5);
+  }
+  add("solids[].clamp", KeyType::List, json::array(), "",
+      "sides held fixed to the tank, e.g. [\"bottom\"]");
+  add("solids[].clamp[]", KeyType::String, nullptr, "", "a side of the rectangle").choices = {
+      "bottom", "top", "left", "right"};
+  {
+    KeySpec& k = add("solids[].break_strain", KeyType::Number, nullptr, "",
+                     "bond strain (l - l0)/l0 at which a bond breaks; null = unbreakable");
+    k.nullable = true;
+    k.lo = gt(0);
+  }
+  {
+    KeySpec& k = add("solids[].spacing_ratio", KeyType::Number, sd.spacing_ratio, "",
+                     "solid particle spacing / l0 (finer than the fluid's for bending)");
+    k.lo = gt(0);
+    k.hi = le(1);
+  }
+
+  add("turbulence", KeyType::Section, json::object(), "", "sub-particle-scale turbulence (LES)");
+  add("turbulence.model", KeyType::String, "laminar", "",
+      "\"laminar\" (MPS-VL) or \"smagorinsky\" (LES, Eqs. 25-27)")
+      .choices = {"laminar", "smagorinsky"};
+  add("turbulence.cs", KeyType::Number, d.smagorinsky_cs, "", "Smagorinsky constant Cs").lo = ge(0);
+  add("turbulence.filter_width", KeyType::Number, d.filter_width_factor, "l0",
+      "filter width Delta / l0")
+      .lo = gt(0);
+
+  add("pressure", KeyType::Section, json::object(), "", "pressure Poisson equation");
+  add("pressure.source", KeyType::String, "density", "",
+      "PPE source: \"density\" (Eq. 8) or \"mixed\" (divergence + density, Eq. 34)")
+      .choices = {"density", "mixed"};
+  add("pressure.gamma", KeyType::Number, d.pressure_gamma, "", "Eq. 34 relaxation gamma").lo =
+      ge(0);
+  add("pressure.solver", KeyType::String, "cholmod", "",
+      "\"cholmod\" (sparse Cholesky) or \"cg\" (preconditioned conjugate gradients)")
+      .choices = {"cholmod", "cg"};
+  add("pressure.cg_tolerance", KeyType::Number, d.cg_tolerance, "",
+      "cg: relative residual tolerance")
+      .lo = gt(0);
+
+  add("collision", KeyType::Section, json::object(), "", "collision correction (Eqs. 28-31)");
+  {
+    KeySpec& k = add("collision.distance", KeyType::Number, d.collision_distance, "l0",
+                     "particles closer than distance * l0 are pushed apart; 0 = off");
+    k.lo = ge(0);
+    k.hi = le(1);
+  }
+  {
+    KeySpec& k = add("collision.restitution", KeyType::Number, d.collision_restitution, "",
+                     "restitution coefficient of the correction");
+    k.lo = ge(0);
+    k.hi = le(1);
+  }
+
+  add("output", KeyType::Section, json::object(), "", "what the run writes and how often");
+  add("output.probe_interval", KeyType::Number, d.probe_interval, "s",
+      "time between probes.csv rows")
+      .lo = gt(0);
+  add("output.snapshot_interval", KeyType::Number, d.snapshot_interval, "s",
+      "time between particle snapshots (one video frame each)")
+      .lo = gt(0);
+
+  add("probes", KeyType::Section, json::object(), "", "numerical probes");
+  add("probes.pressure_sensor_y", KeyType::Number, d.pressure_sensor_y, "m",
+      "height of the right-wall pressure sensor (p_right) above the tank bottom")
+      .lo = ge(0);
+  add("probes.front", KeyType::Bool, d.dam_break_front, "",
+      "write front_x (dam-break leading edge from the left wall, m) to probes.csv");
+
+  add("render", KeyType::Section, json::object(), "", "frames and video (slosh render)");
+  add("render.field", KeyType::String, "pressure", "", "colour by \"pressure\", \"stress\" or \"speed\"")
+      .choices = {"pressure", "stress", "speed"};
+  add("render.frame", KeyType::String, "lab", "",
+      "\"lab\" (the tank rolls on screen) or \"tank\" (drawn in the tank frame)")
+      .choices = {"lab", "tank"};
+  auto pixels = [&](const std::string& key, int def, const std::string& doc) {
+    KeySpec& k = add(key, KeyType::Integer, def, "px", doc + " (even, for the video encoder)");
+    k.lo = ge(16);
+    k.hi = le(8192);
+    k.even = true;
+  };
+  pixels("render.width", 1280, "frame width");
+  pixels("render.height", 720, "frame height");
+  {
+    KeySpec& k = add("render.fps", KeyType::Integer, 30, "1/s", "video frame rate");
+    k.lo = ge(1);
+    k.hi = le(240);
+  }
+  add("render.pressure_range", KeyType::Range, json::array({0, 1500}), "Pa",
+      "colour-map range [min, max] for pressure");
+  add("render.stress_range", KeyType::Range, json::array({0, 2e5}), "Pa",
+      "colour-map range [min, max] for the solid's von Mises stress");
+  add("render.speed_range", KeyType::Range, json::array({0, 0.5}), "m/s",
+      "colour-map range [min, max] for speed");
+  return s;
+}
+
+struct Schema {
+  std::vector<KeySpec> keys;
+  std::map<std::string, std::size_t> index;
+  std::map<std::string, std::vector<const KeySpec*>> children;  // section key -> direct keys
+};
+
+const Schema& schema() {
+  static const Schema sch = [] {
+    Schema out;
+    out.keys = make_schema();
+    for (std::size_t i = 0; i < out.keys.size(); ++i) out.index[out.keys[i].key] = i;
+    for (const KeySpec& k : out.keys) {
+      if (k.key.size() >= 2 && k.key.compare(k.key.size() - 2, 2, "[]") == 0) continue;
+      const auto dot = k.key.rfind('.');
+      const std::string parent = dot == std::string::npos ? "" : k.key.substr(0, dot);
+      out.children[parent].push_back(&k);
+    }
+    return out;
+  }();
+  return sch;
+}
+
+bool is_index(const std::string& seg) {
+  return !seg.empty() && seg.find_first_not_of("0123456789") == std::string::npos;
+}
+
+std::vector<std::string> split(const std::string& path) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : path) {
+    if (c == '.') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+// A path is known if the schema has it, or it indexes into a point / range / list.
+bool known_key(const std::string& schema_key) {
+  if (find_spec(schema_key)) return schema_key != "extends";
+  if (schema_key.size() > 2 && schema_key.compare(schema_key.size() - 2, 2, "[]") == 0) {
+    const KeySpec* parent = find_spec(schema_key.substr(0, schema_key.size() - 2));
+    return parent && (parent->type == KeyType::Point || parent->type == KeyType::Range);
+  }
+  return false;
+}
+
+void record_origins(const json& layer, const std::string& path, const std::string& file,
+                    Origins& origins) {
+  if (!path.empty()) {
+    origins[path] = file;
+    // a replaced value takes the deeper keys of the base with it
+    const std::string prefix = path + ".";
+    for (auto it = origins.lower_bound(prefix);
+         it != origins.end() && it->first.compare(0, prefix.size(), prefix) == 0;)
+      it = origins.erase(it);
+  }
+  if (layer.is_object())
+    for (auto it = layer.begin(); it != layer.end(); ++it)
+      record_origins(it.value(), join(path, it.key()), file, origins);
+}
+
+void merge_into(json& base, const json& over) {
+  if (!base.is_object() || !over.is_object()) {
+    base = over;
+    return;
+  }
+  for (auto it = over.begin(); it != over.end(); ++it) {
+    if (base.contains(it.key()))
+      merge_into(base[it.key()], it.value());
+    else
+      base[it.key()] = it.value();
+  }
+}
+
+json load_layer(const fs::path& file, std::vector<fs::path>& stack, Origins& origins) {
+  const std::string name = file.string();
+  std::error_code ec;
+  const fs::path canon = fs::weakly_canonical(file, ec);
+  for (const fs::path& p : stack) {
+    if (p == canon) {
+      std::string chain;
+      for (const fs::path& q : stack) chain += q.filename().string() + " -> ";
+      throw SceneError(name, "extends", "cycle of extends: " + chain + file.filename().string());
+    }
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw SceneError(name, "", "cannot read the scene file");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  json doc;
+  try {
+    doc = json::parse(buf.str(), nullptr, true, /*ignore_comments=*/true);
+  } catch (const json::parse_error& e) {
+    throw SceneError(name, "", std::string("invalid JSON: ") + e.what());
+  }
+  if (!doc.is_object()) throw SceneError(name, "", "expected a JSON object at the top level");
+
+  json result = json::object();
+  if (doc.contains("extends") && !doc["extends"].is_null()) {
+    if (!doc["extends"].is_string())
+      throw SceneError(name, "extends",
+                       "expected a path (string) of a base scene, got " + shorten(doc["extends"]));
+    const fs::path base_file =
+        (file.parent_path() / doc["extends"].get<std::string>()).lexically_normal();
+    stack.push_back(canon);
+    result = load_layer(base_file, stack, origins);
+    stack.pop_back();
+    result.erase("name");  // a scene's name is its own
+    origins.erase("name");
+  }
+  doc.erase("extends");
+  record_origins(doc, "", name, origins);
+  merge_into(result, doc);
+  return result;
+}
+
+// Fills defaults and checks one value against its schema entry.
+class Resolver {
+ public:
+  Resolver(std::string file, const Origins& origins) : file_(std::move(file)), origins_(origins) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+    throw SceneError(origin(path), path, message);
+  }
+
+  // The file that gave `path` (or its nearest parent); the scene file itself otherwise.
+  std::string origin(const std::string& path) const {
+    std::string p = path;
+    while (!p.empty()) {
+      const auto it = origins_.find(p);
+      if (it != origins_.end()) return it->second;
+      const auto dot = p.rfind('.');
+      p = dot == std::string::npos ? "" : p.substr(0, dot);
+    }
+    return file_;
+  }
+
+  json resolve(const KeySpec& spec, const json* value, const std::string& path) const {
+    if (!value) {
+      if (spec.required) fail(path, "required: expected " + spec.expected());
+      if (spec.type == KeyType::Section && !spec.nullable) {
+        const json empty = json::object();
+        return resolve(spec, &empty, path);
+      }
+      return spec.default_value;
+    }
+    const json& v = *value;
+    auto wrong = [&]() { fail(path, "expected " + spec.expected() + ", got " + shorten(v)); };
+    if (v.is_null()) {
+      if (!spec.nullable) wrong();
+      return nullptr;
+    }
+    switch (spec.type) {
+      case KeyType::Section: {
+        if (!v.is_object()) wrong();
+        const auto& kids = schema().children.at(spec.key);
+        for (auto it = v.begin(); it != v.end(); ++it) {
+          bool found = false;
+          for (const KeySpec* k : kids)
+            found = found || k->key == join(spec.key, it.key()) ||
+                    (spec.key.empty() && k->key == it.key());
+          if (!found) {
+            std::string names;
+            for (const KeySpec* k : kids)
+              names += (names.empty() ? "" : ", ") + k->key.substr(k->key.rfind('.') + 1);
+            fail(join(path, it.key()), "unknown key (known here: " + names + ")");
+          }
+        }
+        json out = json::object();
+        for (const KeySpec* k : kids) {
+          const std::string leaf = k->key.substr(k->key.rfind('.') + 1);
+          const auto it = v.find(leaf);
+          out[leaf] = resolve(*k, it == v.end() ? nullptr : &*it, join(path, leaf));
+        }
+        return out;
+      }
+      case KeyType::List: {
+        if (!v.is_array()) wrong();
+        const KeySpec* item = find_spec(spec.key + "[]");
+        json out = json::array();
+        for (std::size_t i = 0; i < v.size(); ++i)
+          out.push_back(resolve(*item, &v[i], join(path, std::to_string(i))));
+        return out;
+      }
+      case KeyType::Number: {
+        if (!v.is_number() || !std::isfinite(v.get<double>()) || !in_bounds(spec, v.get<double>()))
+          wrong();
+        return v.get<double>();
+      }
+      case KeyType::Integer: {
+        if (!v.is_number()) wrong();
+        const double x = v.get<double>();
+        if (!std::isfinite(x) || std::floor(x) != x || !in_bounds(spec, x)) wrong();
+        const long n = static_cast<long>(x);
+        if (spec.even && n % 2 != 0) wrong();
+        return n;
+      }
+      case KeyType::Bool:
+        if (!v.is_boolean()) wrong();
+        return v;
+      case KeyType::String: {
+        if (!v.is_string()) wrong();
+        if (!spec.choices.empty()) {
+          bool ok = false;
+          for (const std::string& c : spec.choices) ok = ok || c == v.get<std::string>();
+          if (!ok) wrong();
+        }
+        return v;
+      }
+      case KeyType::Point:
+      case KeyType::Range: {
+        if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() ||
+            !std::isfinite(v[0].get<double>()) || !std::isfinite(v[1].get<double>()))
+          wrong();
+        if (spec.type == KeyType::Range && !(v[0].get<double>() < v[1].get<double>())) wrong();
+        return json::array({v[0].get<double>(), v[1].get<double>()});
+      }
+    }
+    wrong();
+    return nullptr;
+  }
+
+ private:
+  static bool in_bounds(const KeySpec& spec, double x) {
+    if (spec.lo && (spec.lo->inclusive ? x < spec.lo->value : x <= spec.lo->value)) return false;
+    if (spec.hi && (spec.hi->inclusive ? x > spec.hi->value : x >= spec.hi->value)) return false;
+    return true;
+  }
+
+  std::string file_;
+  const Origins& origins_;
+};
+
+// Checks that need more than one key: rectangles inside the tank, sensor on the wall, ...
+void check_geometry(const json& r, const Resolver& res) {
+  const double w = r["tank"]["width"], h = r["tank"]["height"];
+  const double tol = 1e-9 * (w + h);  // round-off in the scene's decimal coordinates
+  const std::string box = "[0, " + fmt_number(w) + "] x [0, " + fmt_number(h) + "]";
+  auto check_rects = [&](const json& list, const std::string& path) {
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string item = join(path, std::to_string(i));
+      const json& lo = list[i]["min"];
+      const json& hi = list[i]["max"];
+      for (const auto& [corner, key] : {std::pair<const json*, const char*>{&lo, "min"},
+                                        std::pair<const json*, const char*>{&hi, "max"}}) {
+        const double x = (*corner)[0], y = (*corner)[1];
+        if (x < -tol || x > w + tol || y < -tol || y > h + tol)
+          res.fail(join(item, key),
+                   "expected a point inside the tank " + box + ", got " + shorten(*corner));
+      }
+      if (!(hi[0].get<double>() > lo[0].get<double>() && hi[1].get<double>() > lo[1].get<double>()))
+        res.fail(join(item, "max"), "expected a point above and right of min " + shorten(lo) +
+                                        " (max > min in x and y), got " + shorten(hi));
+    }
+  };
+  check_rects(r["fluid"]["blocks"], "fluid.blocks");
+  check_rects(r["walls"], "walls");
+  check_rects(r["solids"], "solids");
+
+  const double sensor = r["probes"]["pressure_sensor_y"];
+  if (sensor > h)
+    res.fail("probes.pressure_sensor_y", "expected a height in [0, " + fmt_number(h) +
+                                             "] (on the right wall), got " + fmt_number(sensor));
+
+  const json& wave = r["fluid"]["surface_wave"];
+  if (!wave.is_null()) {
+    const json& blocks = r["fluid"]["blocks"];
+    if (blocks.empty())
+      res.fail("fluid.surface_wave", "expected null: there are no fluid.blocks to shape");
+    double top = 0;
+    for (const json& b : blocks) top = std::max(top, b["max"][1].get<double>());
+    const double a = std::abs(wave["amplitude"].get<double>());
+    if (!(a < top) || top + a > h + tol)
+      res.fail("fluid.surface_wave.amplitude",
+               "expected |amplitude| < the fill depth " + fmt_number(top) +
+                   " with the crest inside the tank (height " + fmt_number(h) + "), got " +
+                   shorten(wave["amplitude"]));
+  }
+
+  const std::string name = r["name"];
+  if (name.empty() || name == "." || name == ".." || name.find_first_of("/\\") != std::string::npos)
+    res.fail("name", "expected a non-empty name without '/' (it names the run directory), got " +
+                         shorten(r["name"]));
+}
+
+Rect to_rect(const json& j) {
+  Rect r;
+  r.min = {j["min"][0].get<double>(), j["min"][1].get<double>()};
+  r.max = {j["max"][0].get<double>(), j["max"][1].get<double>()};
+  return r;
+}
+
+}  // namespace
+
+std::string KeySpec::expected() const {
+  std::string out;
+  switch (type) {
+    case KeyType::Section:
+      out = "an object";
+      break;
+    case KeyType::List:
+      out = find_spec(key + "[]") && find_spec(key + "[].min") ? "a list of rectangles" : "a list";
+      break;
+    case KeyType::Number:
+    case KeyType::Integer: {
+      out = type == KeyType::Number ? "a number" : even ? "an even integer" : "an integer";
+      if (lo && hi)
+        out += " in " + std::string(lo->inclusive ? "[" : "(") + fmt_number(lo->value) + ", " +
+               fmt_number(hi->value) + (hi->inclusive ? "]" : ")");
+      else if (lo)
+        out += (lo->inclusive ? " >= " : " > ") + fmt_number(lo->value);
+      else if (hi)
+        out += (hi->inclusive ? " <= " : " < ") + fmt_number(hi->value);
+      break;
+    }
+    case KeyType::Bool:
+      out = "true or false";
+      break;
+    case KeyType::String:
+      if (choices.empty()) {
+        out = "a string";
+      } else {
+        out = "one of ";
+        for (std::size_t i = 0; i < choices.size(); ++i)
+          out += (i ? ", \"" : "\"") + choices[i] + "\"";
+      }
+      break;
+    case KeyType::Point:
+      out = "a point [x, y] of two numbers";
+      break;
+    case KeyType::Range:
+      out = "a range [min, max] of two numbers with min < max";
+      break;
+  }
+  if (nullable) out += " or null";
+  return out;
+}
+
+const std::vector<KeySpec>& scene_schema() { return schema().keys; }
+
+const KeySpec* find_spec(const std::string& schema_key) {
+  const Schema& s = schema();
+  const auto it = s.index.find(schema_key);
+  return it == s.index.end() ? nullptr : &s.keys[it->second];
+}
+
+std::string schema_key_of(const std::string& dotted_path) {
+  std::string out;
+  for (const std::string& seg : split(dotted_path)) {
+    if (is_index(seg))
+      out += "[]";
+    else
+      out = join(out, seg);
+  }
+  return out;
+}
+
+json read_scene_chain(const std::string& file, Origins& origins) {
+  std::vector<fs::path> stack;
+  return load_layer(fs::path(file), stack, origins);
+}
+
+void apply_set(json& doc, const std::string& assignment, const std::string& file,
+               Origins& origins) {
+  const std::string where = file + " (--set)";
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw SceneError(where, "", "expected KEY=VALUE, got \"" + assignment + "\"");
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  if (!known_key(schema_key_of(key)))
+    throw SceneError(where, key,
+                     key == "extends" ? "extends cannot be set (--set applies after extends)"
+                                      : "unknown key (scenes/README.md lists the keys)");
+  json value;
+  try {
+    value = json::parse(text);
+  } catch (const json::parse_error&) {
+    value = text;  // not JSON: a plain string such as smagorinsky
+  }
+
+  const std::vector<std::string> segs = split(key);
+  json* cur = &doc;
+  std::string path;
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    const std::string& seg = segs[i];
+    const bool last = i + 1 == segs.size();
+    if (is_index(seg)) {
+      const std::size_t idx = std::stoul(seg);
+      if (cur->is_null()) *cur = json::array();
+      if (!cur->is_array())
+        throw SceneError(where, key, "\"" + path + "\" is not a list, it is " + shorten(*cur));
+      if (idx > cur->size() || (idx == cur->size() && !last))
+        throw SceneError(where, key,
+                         "index " + seg + " out of range (\"" + path + "\" has " +
+                             std::to_string(cur->size()) + " items)");
+      if (idx == cur->size()) cur->push_back(nullptr);  // KEY.N=... with N = size appends
+      cur = &(*cur)[idx];
+    } else {
+      if (cur->is_null()) *cur = json::object();  // e.g. tank.motion.period on a still tank
+      if (!cur->is_object())
+        throw SceneError(where, key, "\"" + path + "\" is not an object, it is " + shorten(*cur));
+      cur = &(*cur)[seg];
+    }
+    path = join(path, seg);
+  }
+  *cur = value;
+  record_origins(value, key, where, origins);
+}
+
+json resolve_scene(const json& doc_in, const std::string& file, const Origins& origins) {
+  json doc = doc_in;
+  if (!doc.contains("name")) doc["name"] = fs::path(file).stem().string();
+  doc.erase("extends");
+  const Resolver res(file, origins);
+  KeySpec root;
+  root.key = "";
+  root.type = KeyType::Section;
+  json out = res.resolve(root, &doc, "");
+  out.erase("extends");  // flattened
+  check_geometry(out, res);
+  return out;
+}
+
+SceneDesc to_scene_desc(const json& r) {
+  SceneDesc d;
+  d.name = r["name"];
+  d.gravity = r["gravity"];
+  d.l0 = r["resolution"]["l0"];
+  d.re_factor = r["resolution"]["re_factor"];
+  d.beta = r["resolution"]["beta"];
+
+  const json& t = r["time"];
+  d.t_end = t["end"];
+  if (!t["fixed_dt"].is_null()) d.fixed_dt = t["fixed_dt"].get<double>();
+  d.courant = t["courant"];
+  d.dt_max = t["dt_max"];
+
+  const json& tank = r["tank"];
+  d.tank_width = tank["width"];
+  d.tank_height = tank["height"];
+  d.tank_moving = !tank["motion"].is_null();
+  if (d.tank_moving) {
+    d.roll_amplitude_deg = tank["motion"]["amplitude_deg"];
+    d.roll_period = tank["motion"]["period"];
+  }
+
+  const json& f = r["fluid"];
+  d.density = f["density"];
+  d.viscosity = f["viscosity"];
+  for (const json& b : f["blocks"]) d.fluid_blocks.push_back(to_rect(b));
+  if (!f["surface_wave"].is_null()) {
+    d.surface_wave_amplitude = f["surface_wave"]["amplitude"];
+    d.surface_wave_mode = f["surface_wave"]["mode"];
+  }
+
+  for (const json& w : r["walls"]) d.walls.push_back(to_rect(w));
+  for (const json& s : r["solids"]) {
+    SolidDesc sd;
+    sd.rect = to_rect(s);
+    sd.density = s["density"];
+    sd.youngs_modulus = s["youngs_modulus"];
+    sd.poisson_ratio = s["poisson_ratio"];
+    for (const json& c : s["clamp"]) {
+      const std::string side = c;
+      sd.clamp.push_back(side == "bottom" ? Side::Bottom
+                         : side == "top"  ? Side::Top
+                         : side == "left" ? Side::Left
+                                          : Side::Right);
+    }
+    if (!s["break_strain"].is_null()) sd.break_strain = s["break_strain"].get<double>();
+    sd.spacing_ratio = s["spacing_ratio"];
+    d.solids.push_back(sd);
+  }
+
+  d.turbulence = r["turbulence"]["model"] == "smagorinsky" ? TurbulenceModel::Smagorinsky
+                                                           : TurbulenceModel::Laminar;
+  d.smagorinsky_cs = r["turbulence"]["cs"];
+  d.filter_width_factor = r["turbulence"]["filter_width"];
+  d.pressure_source =
+      r["pressure"]["source"] == "mixed" ? PressureSource::Mixed : PressureSource::Density;
+  d.pressure_gamma = r["pressure"]["gamma"];
+  d.pressure_solver =
+      r["pressure"]["solver"] == "cg" ? PressureSolverKind::Cg : PressureSolverKind::Cholmod;
+  d.cg_tolerance = r["pressure"]["cg_tolerance"];
+  d.collision_distance = r["collision"]["distance"];
+  d.collision_restitution = r["collision"]["restitution"];
+  d.probe_interval = r["output"]["probe_interval"];
+  d.snapshot_interval = r["output"]["snapshot_interval"];
+  d.pressure_sensor_y = r["probes"]["pressure_sensor_y"];
+  d.dam_break_front = r["probes"]["front"];
+  return d;
+}
+
+std::string schema_markdown() {
+  auto type_name = [](const KeySpec& k) -> std::string {
+    switch (k.type) {
+      case KeyType::Section: return "object";
+      case KeyType::Number: return "number";
+      case KeyType::Integer: return "integer";
+      case KeyType::Bool: return "bool";
+      case KeyType::String: return "string";
+      case KeyType::Point: return "[x, y]";
+      case KeyType::Range: return "[min, max]";
+      case KeyType::List: return "list";
+    }
+    return "";
+  };
+  std::string out = "| key | type | default | unit | meaning |\n|---|---|---|---|---|\n";
+  for (const KeySpec& k : scene_schema()) {
+    std::string def = k.required ? "required"
+                      : k.key == "name" ? "file stem"
+                      : k.type == KeyType::Section && !k.nullable ? ""
+                                                                 : k.default_value.dump();
+    std::string values = k.expected();
+    out += "| `" + k.key + "` | " + type_name(k) + " | " + (def.empty() ? "" : "`" + def + "`") +
+           " | " + k.unit + " | " + k.doc;
+    if (k.type != KeyType::Section && k.type != KeyType::List) out += "; " + values;
+    out += " |\n";
+  }
+  return out;
+}
+
+LoadedScene load_scene(const std::string& file, const std::vector<std::string>& sets) {
+  Origins origins;
+  json doc = read_scene_chain(file, origins);
+  for (const std::string& s : sets) apply_set(doc, s, file, origins);
+  LoadedScene out;
+  out.file = file;
+  out.resolved = resolve_scene(doc, file, origins);
+  out.desc = to_scene_desc(out.resolved);
+  return out;
+}
+
+}  // namespace slosh::app
