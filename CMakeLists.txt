@@ -31,3 +31,7 @@ if(SLOSH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+if(SLOSH_WITH_RENDER)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,147 @@
+// The app side of rendering: JSON and terminal output live here so render/ stays free of both.
+#include "render_command.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+
+#include "run_renderer.h"
+
+namespace slosh {
+namespace {
+
+using nlohmann::json;
+
+const json* find(const json& obj, const char* key) {
+  if (!obj.is_object()) return nullptr;
+  auto it = obj.find(key);
+  return it == obj.end() || it->is_null() ? nullptr : &*it;
+}
+
+double number(const json& v, const std::string& key) {
+  if (!v.is_number()) throw std::invalid_argument(key + " must be a number");
+  return v.get<double>();
+}
+
+int positive_int(const json& v, const std::string& key) {
+  if (!v.is_number_integer() || v.get<long>() <= 0 || v.get<long>() > 16384)
+    throw std::invalid_argument(key + " must be a positive integer (at most 16384)");
+  return v.get<int>();
+}
+
+render::Range range(const json& v, const std::string& key) {
+  if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() ||
+      !(v[1].get<double>() > v[0].get<double>()))
+    throw std::invalid_argument(key + " must be [lo, hi] with hi > lo");
+  return {v[0].get<double>(), v[1].get<double>()};
+}
+
+}  // namespace
+
+render::RenderSettings render_settings_from_run_json(const json& run, const RenderRequest& req) {
+  render::RenderSettings set;
+  const json* scene = find(run, "scene");
+  if (!scene || !scene->is_object()) throw std::invalid_argument("scene is missing (the resolved scene)");
+  if (const json* v = find(*scene, "name")) {
+    if (!v->is_string()) throw std::invalid_argument("scene.name must be a string");
+    set.scene_name = v->get<std::string>();
+  }
+  if (const json* tank = find(*scene, "tank")) {
+    if (const json* v = find(*tank, "width")) set.tank_width = number(*v, "scene.tank.width");
+    if (const json* v = find(*tank, "height")) set.tank_height = number(*v, "scene.tank.height");
+    if (const json* motion = find(*tank, "motion"))
+      if (const json* v = find(*motion, "amplitude_deg"))
+        set.max_roll_deg = std::abs(number(*v, "scene.tank.motion.amplitude_deg"));
+  }
+  if (!(set.tank_width > 0) || !(set.tank_height > 0))
+    throw std::invalid_argument("scene.tank.width and scene.tank.height must be positive");
+  std::string field, frame;
+  if (const json* r = find(*scene, "render")) {
+    if (!r->is_object()) throw std::invalid_argument("scene.render must be an object");
+    if (const json* v = find(*r, "field")) {
+      if (!v->is_string()) throw std::invalid_argument("scene.render.field must be a string");
+      field = v->get<std::string>();
+    }
+    if (const json* v = find(*r, "frame")) {
+      if (!v->is_string()) throw std::invalid_argument("scene.render.frame must be a string");
+      frame = v->get<std::string>();
+    }
+    if (const json* v = find(*r, "width")) set.width = positive_int(*v, "scene.render.width");
+    if (const json* v = find(*r, "height")) set.height = positive_int(*v, "scene.render.height");
+    if (const json* v = find(*r, "fps")) set.fps = positive_int(*v, "scene.render.fps");
+    if (const json* v = find(*r, "pressure_range")) set.pressure_range = range(*v, "scene.render.pressure_range");
+    if (const json* v = find(*r, "stress_range")) set.stress_range = range(*v, "scene.render.stress_range");
+    if (const json* v = find(*r, "speed_range")) set.speed_range = range(*v, "scene.render.speed_range");
+  }
+  if (req.field) field = *req.field;
+  if (req.frame) frame = *req.frame;
+  if (!field.empty() && !render::parse_field(field, set.field))
+    throw std::invalid_argument("field \"" + field + "\" (scene.render.field / --field) must be pressure, stress or speed");
+  if (!frame.empty() && !render::parse_view_frame(frame, set.frame))
+    throw std::invalid_argument("frame \"" + frame + "\" (scene.render.frame / --frame) must be lab or tank");
+  return set;
+}
+
+int render_run(const std::string& run_dir, const RenderRequest& req) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(run_dir, ec)) {
+    std::cerr << "slosh render: run directory not found: " << run_dir << "\n";
+    return 2;
+  }
+  const std::string run_json = (fs::path(run_dir) / "run.json").string();
+  render::RenderSettings settings;
+  try {
+    std::ifstream in(run_json);
+    if (!in) {
+      std::cerr << "slosh render: cannot read " << run_json << "\n";
+      return 2;
+    }
+    json run;
+    try {
+      run = json::parse(in);
+    } catch (const json::parse_error& e) {
+      std::cerr << "slosh render: " << run_json << " is not valid JSON: " << e.what() << "\n";
+      return 2;
+    }
+    settings = render_settings_from_run_json(run, req);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "slosh render: " << run_json << ": " << e.what() << "\n";
+    return 2;
+  }
+
+  render::RunRenderOptions options;
+  options.video = req.video;
+  options.ffmpeg = req.ffmpeg;
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  if (req.progress)
+    options.progress = [tty](int done, int total) {
+      // a live counter on a terminal, about ten lines in a log
+      if (tty) {
+        std::fprintf(stderr, "\rrendering frames %d/%d", done, total);
+        if (done == total) std::fprintf(stderr, "\n");
+      } else if (done == total || done % std::max(1, total / 10) == 0) {
+        std::fprintf(stderr, "rendering frames %d/%d\n", done, total);
+      }
+    };
+  const render::RunRenderResult result = render::render_run_directory(run_dir, settings, options);
+  for (const std::string& w : result.warnings) std::cerr << "slosh render: warning: " << w << "\n";
+  if (result.code != 0) {
+    std::cerr << "slosh render: " << result.message << "\n";
+    return result.code;
+  }
+  if (req.progress) {
+    std::cerr << "slosh render: " << result.frames << " frames in " << (fs::path(run_dir) / "frames").string();
+    if (req.video) std::cerr << ", video " << (fs::path(run_dir) / "video.mp4").string();
+    std::cerr << "\n";
+  }
+  return 0;
+}
+
+}  // namespace slosh

@@ -1,0 +1,34 @@
+// `slosh render RUN_DIR` and the render step at the end of `slosh run`: reads run.json, fills the
+// renderer's settings and renders frames, plots and the video of a run directory.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "frame_renderer.h"
+
+namespace slosh {
+
+struct RenderRequest {
+  std::optional<std::string> field;  // "pressure" | "stress" | "speed"; overrides scene.render.field
+  std::optional<std::string> frame;  // "lab" | "tank"; overrides scene.render.frame
+  bool video = true;                 // false: frames and plots only
+  bool progress = true;              // frames done / total on stderr
+  std::string ffmpeg = "ffmpeg";     // program looked up in PATH
+};
+
+// Renders RUN_DIR (run.json, snapshots/particles.pvd + .vtp, probes.csv) into RUN_DIR/frames/
+// frame_%06d.png, RUN_DIR/plots/*.png and RUN_DIR/video.mp4. Messages go to stderr.
+// Returns 0 ok, 2 bad input (missing run dir, run.json, snapshots, bad render keys: the message
+// names the file and key), 4 ffmpeg missing or failed (the frames are kept).
+int render_run(const std::string& run_dir, const RenderRequest& req = {});
+
+// run.json -> settings: scene.name, scene.tank.width/height, scene.tank.motion.amplitude_deg and
+// the optional scene.render keys field, frame, width, height, fps, pressure_range,
+// stress_range, speed_range ([lo, hi]). Throws std::invalid_argument naming the key.
+render::RenderSettings render_settings_from_run_json(const nlohmann::json& run,
+                                                     const RenderRequest& req = {});
+
+}  // namespace slosh

@@ -1,0 +1,4 @@
+# Performance drivers; each writes its figures into BENCHMARKS.md at the repository root.
+add_executable(slosh_render_bench render_bench.cpp)
+target_link_libraries(slosh_render_bench PRIVATE slosh::render slosh_warnings)
+target_compile_definitions(slosh_render_bench PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

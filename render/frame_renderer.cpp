@@ -1,0 +1,284 @@
+// Frame layout (fractions scale with the image height): a title band on top, the scene view with
+// a gravity arrow, the colour bars at the right, the probe strip at the bottom. The view is fitted
+// once to the tank rolled by +-max_roll, so the tank does not jump or rescale during a run.
+#include "frame_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "chart.h"
+#include "colormap.h"
+
+namespace slosh::render {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// A value range shown in kPa when it reaches 10 kPa, so tick labels stay short.
+struct BarUnit {
+  const char* unit;
+  double divisor;
+};
+BarUnit pascal_unit(const Range& r) {
+  return std::max(std::abs(r.lo), std::abs(r.hi)) >= 1e4 ? BarUnit{"kPa", 1e3} : BarUnit{"Pa", 1.0};
+}
+
+}  // namespace
+
+bool parse_field(const std::string& s, Field& out) {
+  if (s == "pressure") return out = Field::Pressure, true;
+  if (s == "stress") return out = Field::Stress, true;
+  if (s == "speed") return out = Field::Speed, true;
+  return false;
+}
+
+bool parse_view_frame(const std::string& s, ViewFrame& out) {
+  if (s == "lab") return out = ViewFrame::Lab, true;
+  if (s == "tank") return out = ViewFrame::Tank, true;
+  return false;
+}
+
+const char* to_string(Field f) {
+  return f == Field::Pressure ? "pressure" : f == Field::Stress ? "stress" : "speed";
+}
+const char* to_string(ViewFrame f) { return f == ViewFrame::Lab ? "lab" : "tank"; }
+
+struct FrameRenderer::Impl {
+  RenderSettings set;
+  Palette pal;
+  Canvas canvas;
+  float s;                        // text and line scale, 1 at 720 px height
+  Box view, panel, strip;         // layout boxes, pixels
+  double scale = 1;               // pixels per metre
+  double wcx = 0, wcy = 0;        // world point at the view centre (lab frame coordinates)
+
+  explicit Impl(const RenderSettings& settings)
+      : set(settings), canvas(settings.width, settings.height, settings.font_path) {
+    const float W = static_cast<float>(set.width), H = static_cast<float>(set.height);
+    s = std::min(W / 1280.f, H / 720.f);
+    const float header = 58 * s;
+    const float strip_h = set.probe_strip ? 0.25f * H : 0.f;
+    const float panel_w = 200 * s;
+    view = {12 * s, header, W - panel_w, H - strip_h - 6 * s};
+    panel = {W - panel_w, header, W - 8 * s, H - strip_h - 6 * s};
+    strip = {8 * s, H - strip_h, W - 8 * s, H - 4 * s};
+    fit();
+  }
+
+  // Fits the tank (plus a wall margin) rolled by -max, 0 and +max into the view box.
+  void fit() {
+    const double m = 0.03 * std::max(set.tank_width, set.tank_height);
+    const double max_roll = set.frame == ViewFrame::Lab ? std::abs(set.max_roll_deg) : 0.0;
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (double a : {-max_roll, 0.0, max_roll})
+      for (double cx : {-m, set.tank_width + m})
+        for (double cy : {-m, set.tank_height + m}) {
+          const Eigen::Vector2d p = rotate(cx, cy, a);
+          x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x());
+          y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+        }
+    scale = std::min((view.x1 - view.x0) / (x1 - x0), (view.y1 - view.y0) / (y1 - y0));
+    wcx = 0.5 * (x0 + x1);
+    wcy = 0.5 * (y0 + y1);
+  }
+
+  // Tank frame -> lab frame: rotation by roll about the bottom mid-point, counter-clockwise.
+  Eigen::Vector2d rotate(double x, double y, double roll_deg) const {
+    const double a = roll_deg * kPi / 180.0, c = std::cos(a), sn = std::sin(a);
+    const double px = 0.5 * set.tank_width, dx = x - px;
+    return {px + c * dx - sn * y, sn * dx + c * y};
+  }
+
+  Point to_pixel(double x, double y, double roll_deg) const {
+    const Eigen::Vector2d p = set.frame == ViewFrame::Lab ? rotate(x, y, roll_deg) : Eigen::Vector2d(x, y);
+    const double cx = 0.5 * (view.x0 + view.x1), cy = 0.5 * (view.y0 + view.y1);
+    return {static_cast<float>(cx + (p.x() - wcx) * scale), static_cast<float>(cy - (p.y() - wcy) * scale)};
+  }
+
+  Color particle_color(const ParticleState& st, Eigen::Index i) const {
+    const Kind k = st.kind[static_cast<std::size_t>(i)];
+    if (k == Kind::Wall) return pal.wall;
+    if (set.field == Field::Speed)
+      return map_value(ColorMap::Viridis, st.v.col(i).norm(), set.speed_range.lo, set.speed_range.hi);
+    if (k == Kind::Solid)
+      return map_value(ColorMap::Inferno, st.stress[i], set.stress_range.lo, set.stress_range.hi);
+    if (set.field == Field::Stress) return pal.fluid_plain;
+    return map_value(ColorMap::Viridis, st.p[i], set.pressure_range.lo, set.pressure_range.hi);
+  }
+
+  void draw_particles(const Snapshot& snap) {
+    const ParticleState& st = snap.state;
+    const Eigen::Index n = st.size();
+    // walls under the fluid, the baffle over it, broken-bond markers over everything
+    for (Kind pass : {Kind::Wall, Kind::Fluid, Kind::Solid}) {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        if (st.kind[static_cast<std::size_t>(i)] != pass) continue;
+        const Point p = to_pixel(st.x(0, i), st.x(1, i), snap.roll_deg);
+        const float r = std::max(0.5f, static_cast<float>(0.5 * st.spacing[i] * scale));
+        canvas.disc(p.x, p.y, r, particle_color(st, i));
+      }
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+      if (st.broken.size() != n || st.broken[i] <= 0 || st.kind[static_cast<std::size_t>(i)] == Kind::Dummy)
+        continue;
+      const Point p = to_pixel(st.x(0, i), st.x(1, i), snap.roll_deg);
+      const float r = static_cast<float>(0.5 * st.spacing[i] * scale);
+      canvas.ring(p.x, p.y, std::max(1.6f * r, 4.5f * s), std::max(1.6f, 0.45f * r), pal.broken);
+    }
+  }
+
+  void draw_tank(double roll_deg) {
+    const double W = set.tank_width, H = set.tank_height;
+    std::vector<Point> outline{to_pixel(0, 0, roll_deg), to_pixel(W, 0, roll_deg), to_pixel(W, H, roll_deg),
+                               to_pixel(0, H, roll_deg), to_pixel(0, 0, roll_deg)};
+    canvas.polyline(outline, std::max(1.5f, 2.0f * s), pal.tank_outline);
+    // the roll pivot at the bottom mid-point
+    const Point pv = to_pixel(0.5 * W, 0, roll_deg);
+    canvas.disc(pv.x, pv.y, 5 * s, pal.tank_outline);
+    canvas.disc(pv.x, pv.y, 2.5f * s, pal.background);
+  }
+
+  // Gravity as seen in the view: straight down in the lab, tilted by -roll in the tank frame.
+  void draw_gravity(double roll_deg) {
+    const double a = set.frame == ViewFrame::Tank ? roll_deg * kPi / 180.0 : 0.0;
+    const float len = 46 * s;
+    const Point c{view.x0 + 40 * s, view.y0 + 40 * s};
+    const float dx = static_cast<float>(-std::sin(a)), dy = static_cast<float>(std::cos(a));
+    const Point tip{c.x + dx * len * 0.5f, c.y + dy * len * 0.5f};
+    const Point tail{c.x - dx * len * 0.5f, c.y - dy * len * 0.5f};
+    const Color col{0.3f, 0.3f, 0.3f};
+    canvas.line(tail, tip, 3 * s, col);
+    const float hx = -dy, hy = dx;  // across the arrow
+    canvas.line(tip, {tip.x - dx * 12 * s + hx * 7 * s, tip.y - dy * 12 * s + hy * 7 * s}, 3 * s, col);
+    canvas.line(tip, {tip.x - dx * 12 * s - hx * 7 * s, tip.y - dy * 12 * s - hy * 7 * s}, 3 * s, col);
+    canvas.text(c.x + 14 * s, c.y - 8 * s, "g", 20 * s, col);
+  }
+
+  // A vertical colour bar with ticks in box b; returns nothing, fills title, bar and labels.
+  void color_bar(Box b, const std::string& title, ColorMap map, Range r, const char* unit,
+                 double divisor) {
+    const float fs = 17 * s;
+    canvas.text(b.x0, b.y0 + fs, title, fs, pal.text);
+    canvas.text(b.x0, b.y0 + 2.2f * fs, std::string("(") + unit + ")", fs, pal.text);
+    const float bx0 = b.x0 + 2 * s, bx1 = bx0 + 24 * s;
+    const float by0 = b.y0 + 3.0f * fs, by1 = b.y1 - 0.6f * fs;
+    if (by1 <= by0 + 10) return;
+    const int steps = std::max(2, static_cast<int>(by1 - by0));
+    for (int k = 0; k < steps; ++k) {  // one strip per pixel row
+      const float y = by1 - (by1 - by0) * (k + 1) / steps;
+      canvas.rect(bx0, y, bx1, by1 - (by1 - by0) * k / steps + 0.5f,
+                  sample(map, (k + 0.5) / steps));
+    }
+    canvas.rect_outline(bx0, by0, bx1, by1, 1.0f, pal.text);
+    const double lo = r.lo / divisor, hi = r.hi / divisor;
+    const std::vector<double> ticks = nice_ticks(lo, hi, 5);
+    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : hi - lo;
+    for (double v : ticks) {
+      const float y = static_cast<float>(by1 - (v - lo) / (hi - lo) * (by1 - by0));
+      canvas.rect(bx1, y - 0.75f, bx1 + 6 * s, y + 0.75f, pal.text);
+      canvas.text(bx1 + 9 * s, y + 0.36f * fs, format_tick(v, step), fs, pal.text);
+    }
+  }
+
+  void draw_panel(const Snapshot& snap) {
+    const ParticleState& st = snap.state;
+    bool has_solid = false;
+    int broken = 0;
+    for (Eigen::Index i = 0; i < st.size(); ++i) {
+      has_solid = has_solid || st.kind[static_cast<std::size_t>(i)] == Kind::Solid;
+      if (st.broken.size() == st.size() && st.broken[i] > 0) ++broken;
+    }
+    const float legend_h = broken > 0 ? 40 * s : 0.f;
+    Box area{panel.x0, panel.y0, panel.x1, panel.y1 - legend_h};
+    const BarUnit su = pascal_unit(set.stress_range);
+    if (set.field == Field::Pressure && has_solid) {
+      const float mid = 0.5f * (area.y0 + area.y1);
+      const BarUnit pu = pascal_unit(set.pressure_range);
+      color_bar({area.x0, area.y0, area.x1, mid - 6 * s}, "fluid pressure", ColorMap::Viridis,
+                set.pressure_range, pu.unit, pu.divisor);
+      color_bar({area.x0, mid + 6 * s, area.x1, area.y1}, "baffle stress", ColorMap::Inferno,
+                set.stress_range, su.unit, su.divisor);
+    } else if (set.field == Field::Pressure) {
+      const BarUnit pu = pascal_unit(set.pressure_range);
+      color_bar(area, "fluid pressure", ColorMap::Viridis, set.pressure_range, pu.unit, pu.divisor);
+    } else if (set.field == Field::Stress) {
+      color_bar(area, "von Mises stress", ColorMap::Inferno, set.stress_range, su.unit, su.divisor);
+    } else {
+      color_bar(area, "speed", ColorMap::Viridis, set.speed_range, "m/s", 1.0);
+    }
+    if (broken > 0) {
+      const float y = panel.y1 - 0.5f * legend_h;
+      canvas.ring(panel.x0 + 10 * s, y, 6 * s, 2.5f * s, pal.broken);
+      canvas.text(panel.x0 + 24 * s, y + 6 * s, "broken bond", 17 * s, pal.text);
+    }
+  }
+
+  void draw_header(const Snapshot& snap) {
+    const float W = static_cast<float>(set.width);
+    canvas.text(14 * s, 40 * s, set.scene_name, 30 * s, pal.text);
+    canvas.text(W - 14 * s, 40 * s, "roll = " + fmt("%+.2f", snap.roll_deg) + "\u00b0", 28 * s,
+                pal.text, Align::Right);
+    canvas.text(W - 250 * s, 40 * s, "t = " + fmt("%.3f", snap.t) + " s", 28 * s, pal.text, Align::Right);
+    const std::string view_note = std::string(set.frame == ViewFrame::Lab ? "lab frame" : "tank frame") +
+                                  ", colour: " + to_string(set.field);
+    canvas.text(view.x0 + 4 * s, view.y1 - 4 * s, view_note, 16 * s, Color{0.35f, 0.35f, 0.35f});
+    canvas.rect(0, header_line(), W, header_line() + std::max(1.0f, s), Color{0.8f, 0.8f, 0.8f});
+  }
+  float header_line() const { return view.y0 - 6 * s; }
+
+  void draw_strip(const Snapshot& snap, const ProbeTable& probes) {
+    const std::vector<double>* t = probes.column("t");
+    if (!t || t->empty()) return;
+    double t0 = 1e300, t1 = -1e300;
+    for (double v : *t)
+      if (std::isfinite(v)) t0 = std::min(t0, v), t1 = std::max(t1, v);
+    if (!(t1 > t0)) t1 = t0 + 1;
+    const float fs = 15 * s;
+    const bool tip = probes.has_values("tip_dx");
+    Chart wave;
+    wave.title = "wave height at the right wall";
+    wave.y_label = "mm";
+    wave.x_min = t0, wave.x_max = t1, wave.cursor = snap.t;
+    wave.series.push_back({"wave_right", t, probes.column("wave_right"), 1000.0, Color{0.05f, 0.35f, 0.65f}});
+    if (tip) {
+      Chart tc = wave;
+      tc.title = "baffle tip displacement tip_dx";
+      tc.series = {{"tip_dx", t, probes.column("tip_dx"), 1000.0, Color{0.75f, 0.25f, 0.05f}}};
+      const float mid = 0.5f * (strip.x0 + strip.x1);
+      draw_chart(canvas, tc, {strip.x0, strip.y0, mid - 10 * s, strip.y1}, fs);
+      draw_chart(canvas, wave, {mid + 10 * s, strip.y0, strip.x1, strip.y1}, fs);
+    } else {
+      draw_chart(canvas, wave, strip, fs);
+    }
+  }
+};
+
+FrameRenderer::FrameRenderer(const RenderSettings& settings) : impl_(std::make_unique<Impl>(settings)) {}
+FrameRenderer::~FrameRenderer() = default;
+
+const Image& FrameRenderer::render(const Snapshot& snap, const ProbeTable* probes) {
+  Impl& m = *impl_;
+  m.canvas.begin(m.pal.background);
+  m.draw_particles(snap);
+  m.draw_tank(snap.roll_deg);
+  m.draw_gravity(snap.roll_deg);
+  m.draw_header(snap);
+  m.draw_panel(snap);
+  if (m.set.probe_strip && probes) m.draw_strip(snap, *probes);
+  return m.canvas.finish();
+}
+
+Point FrameRenderer::to_pixel(double x, double y, double roll_deg) const { return impl_->to_pixel(x, y, roll_deg); }
+double FrameRenderer::scale() const { return impl_->scale; }
+const RenderSettings& FrameRenderer::settings() const { return impl_->set; }
+const Palette& FrameRenderer::palette() const { return impl_->pal; }
+Canvas& FrameRenderer::canvas() { return impl_->canvas; }
+
+}  // namespace slosh::render

@@ -1,0 +1,39 @@
+// Renders a whole run directory: snapshots -> frames/frame_%06d.png, probes -> plots/*.png,
+// frames -> video.mp4. The app fills RenderSettings from run.json and prints the messages.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "frame_renderer.h"
+
+namespace slosh::render {
+
+struct RunRenderResult {
+  int code = 0;  // 0 ok, 2 bad input (message names the file), 4 ffmpeg missing or failed
+  std::string message;                // the error, when code != 0
+  std::vector<std::string> warnings;  // e.g. no probes.csv: frames without the strip
+  int frames = 0;                     // PNG frames written
+};
+
+struct RunRenderOptions {
+  bool video = true;
+  bool plots = true;
+  std::string ffmpeg = "ffmpeg";  // looked up in PATH
+  // called after each frame with (frames done, total)
+  std::function<void(int, int)> progress;
+};
+
+// Reads run_dir/snapshots/particles.pvd (+ its .vtp files) and run_dir/probes.csv (optional).
+// When settings.max_roll_deg is 0 it is taken from the probes' roll_deg column.
+RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings settings,
+                                     const RunRenderOptions& options = {});
+
+// The probe plots of a run (plots/tip.png when there is a solid, plots/wave.png,
+// plots/pressure.png), width x height pixels each. Returns the files written.
+std::vector<std::string> write_probe_plots(const ProbeTable& probes, const std::string& plots_dir,
+                                           const std::string& scene_name, int width = 1200,
+                                           int height = 600, const std::string& font_path = kDefaultFontPath);
+
+}  // namespace slosh::render

@@ -1,0 +1,82 @@
+// posix_spawnp with a chdir file action (glibc >= 2.29) rather than fork(): the renderer holds
+// llvmpipe threads and a large address space, which spawn handles without copying.
+#include "video.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+extern char** environ;
+
+namespace slosh::render {
+namespace {
+
+// The last few lines of ffmpeg's log, to show with a failure.
+std::string log_tail(const std::string& path, std::size_t lines) {
+  std::ifstream in(path);
+  std::vector<std::string> all;
+  for (std::string l; std::getline(in, l);) all.push_back(l);
+  std::ostringstream out;
+  for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i)
+    out << "\n  " << all[i];
+  return out.str();
+}
+
+}  // namespace
+
+VideoResult encode_video(const std::string& run_dir, int fps, const std::string& ffmpeg) {
+  const std::string rate = std::to_string(fps > 0 ? fps : 30);
+  // paths relative to run_dir (the child's working directory)
+  std::vector<std::string> args = {ffmpeg, "-nostdin", "-hide_banner", "-loglevel", "error", "-y",
+                                   "-framerate", rate, "-start_number", "0",
+                                   "-i", "frames/frame_%06d.png",
+                                   "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                   "-c:v", "libx264", "-preset", "medium", "-crf", "20",
+                                   "-pix_fmt", "yuv420p", "-movflags", "+faststart",
+                                   "file:video.mp4"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, run_dir.c_str());
+  // after the chdir, so the log lands in the run directory
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "ffmpeg.log", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, ffmpeg.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  VideoResult result;
+  if (rc != 0) {
+    result.status = rc == ENOENT ? VideoResult::Status::NotFound : VideoResult::Status::Failed;
+    result.exit_code = -1;
+    result.message = rc == ENOENT ? "ffmpeg not found in PATH (" + ffmpeg +
+                                        "): no video written; the PNG frames are kept in " + run_dir + "/frames"
+                                  : "cannot start " + ffmpeg + ": " + std::strerror(rc);
+    return result;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return result;
+  result.status = VideoResult::Status::Failed;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.message = WIFEXITED(status)
+                       ? "ffmpeg failed with exit status " + std::to_string(result.exit_code)
+                       : "ffmpeg was killed by signal " + std::to_string(WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  result.message += " (log: " + run_dir + "/ffmpeg.log)" + log_tail(run_dir + "/ffmpeg.log", 5) +
+                    "\nthe PNG frames are kept in " + run_dir + "/frames";
+  return result;
+}
+
+}  // namespace slosh::render

@@ -1,0 +1,20 @@
+// H.264 video from numbered PNG frames through the ffmpeg command line, started without a shell.
+#pragma once
+
+#include <string>
+
+namespace slosh::render {
+
+struct VideoResult {
+  enum class Status { Ok, NotFound, Failed } status = Status::Ok;
+  int exit_code = 0;    // ffmpeg's exit status when Failed (-1: killed by a signal)
+  std::string message;  // for the user, empty when Ok
+};
+
+// Encodes run_dir/frames/frame_%06d.png into run_dir/video.mp4 (libx264, yuv420p, even size,
+// +faststart) at fps; ffmpeg's output goes to run_dir/ffmpeg.log. ffmpeg runs with run_dir as its
+// working directory, so the run directory's name never appears in its arguments: spaces, quotes,
+// '%' or "$(...)" in it are harmless. `ffmpeg` is the program looked up in PATH.
+VideoResult encode_video(const std::string& run_dir, int fps, const std::string& ffmpeg = "ffmpeg");
+
+}  // namespace slosh::render
