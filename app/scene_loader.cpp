@@ -62,7 +62,7 @@ std::vector<KeySpec> make_schema() {
   };
   auto rect = [&](const std::string& key, const std::string& what) {
     add(key, KeyType::List, json::array(), "",
-        "list of " + what + ", each a rectangle {\"min\": [x, y], \"max\": [x, y]}");
+        "rectangles of " + what + ", each {\"min\": [x, y], \"max\": [x, y]}");
     add(key + "[]", KeyType::Section, json::object(), "", "one rectangle of " + what);
     required(key + "[].min", KeyType::Point, "m", "lower-left corner [x, y]");
     required(key + "[].max", KeyType::Point, "m", "upper-right corner [x, y], above and right of min");
@@ -73,8 +73,7 @@ std::vector<KeySpec> make_schema() {
       "(objects merged key by key, lists replaced whole); chains allowed, cycles are an error")
       .nullable = true;
   add("name", KeyType::String, nullptr, "",
-      "scene name, used for the default run directory out/<name>; not inherited through extends")
-      .doc += " (default: the file name without .json)";
+      "scene name: the default run directory is out/<name>; not inherited through extends");
   add("description", KeyType::String, "", "", "free text: what the scene shows");
   add("gravity", KeyType::Number, d.gravity, "m/s^2", "gravitational acceleration").lo = ge(0);
 
@@ -228,10 +227,9 @@ std::vector<KeySpec> make_schema() {
       "\"lab\" (the tank rolls on screen) or \"tank\" (drawn in the tank frame)")
       .choices = {"lab", "tank"};
   auto pixels = [&](const std::string& key, int def, const std::string& doc) {
-    KeySpec& k = add(key, KeyType::Integer, def, "px", doc + " (even, for the video encoder)");
+    KeySpec& k = add(key, KeyType::Integer, def, "px", doc);
     k.lo = ge(16);
     k.hi = le(8192);
-    k.even = true;
   };
   pixels("render.width", 1280, "frame width");
   pixels("render.height", 720, "frame height");
@@ -768,14 +766,27 @@ std::string schema_markdown() {
   };
   std::string out = "| key | type | default | unit | meaning |\n|---|---|---|---|---|\n";
   for (const KeySpec& k : scene_schema()) {
-    std::string def = k.required ? "required"
-                      : k.key == "name" ? "file stem"
-                      : k.type == KeyType::Section && !k.nullable ? ""
-                                                                 : k.default_value.dump();
-    std::string values = k.expected();
-    out += "| `" + k.key + "` | " + type_name(k) + " | " + (def.empty() ? "" : "`" + def + "`") +
-           " | " + k.unit + " | " + k.doc;
-    if (k.type != KeyType::Section && k.type != KeyType::List) out += "; " + values;
+    std::string def;
+    if (k.required)
+      def = "required";
+    else if (k.key == "name")
+      def = "the file name without .json";
+    else if (k.key == "extends")
+      def = "none";
+    else if (k.default_value.is_number())
+      def = "`" + fmt_number(k.default_value.get<double>()) + "`";
+    else if (k.default_value.is_array() && k.default_value.size() == 2 &&
+             k.default_value[0].is_number())
+      def = "`[" + fmt_number(k.default_value[0].get<double>()) + ", " +
+            fmt_number(k.default_value[1].get<double>()) + "]`";
+    else if (!k.default_value.is_null() && k.type != KeyType::Section)
+      def = "`" + k.default_value.dump() + "`";
+    else if (k.nullable)
+      def = "`null`";
+    out += "| `" + k.key + "` | " + type_name(k) + " | " + def + " | " + k.unit + " | " + k.doc;
+    const bool plain = k.type == KeyType::Section || k.type == KeyType::List ||
+                       (k.type == KeyType::String && k.choices.empty());
+    if (!plain) out += "; " + k.expected();
     out += " |\n";
   }
   return out;

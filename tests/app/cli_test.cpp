@@ -1,0 +1,160 @@
+// The real `slosh` binary: exit statuses, messages and the run directory contract (DESIGN.md 4).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+std::string quote(const std::string& s) {  // single quotes for /bin/sh
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+Result slosh(const std::string& args) {
+  Result r;
+  const std::string cmd = "cd " + quote(SLOSH_SOURCE_DIR) + " && " + quote(SLOSH_BINARY) + " " +
+                          args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  return r;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(SLOSH_BINARY)) << "slosh not built: " << SLOSH_BINARY;
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    // a space in the path: run directories with spaces must work
+    dir_ = fs::temp_directory_path() / ("slosh cli " + std::string(info->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(Cli, HelpAndBadArguments) {
+  const Result help = slosh("--help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.output.find("run"), std::string::npos);
+  EXPECT_NE(help.output.find("render"), std::string::npos);
+  EXPECT_EQ(slosh("").status, 2);
+  EXPECT_EQ(slosh("run").status, 2);
+  EXPECT_EQ(slosh("run scenes/hydrostatic.json --threads 0").status, 2);
+  const Result run_help = slosh("run --help");
+  EXPECT_EQ(run_help.status, 0);
+  EXPECT_NE(run_help.output.find("--set"), std::string::npos);
+}
+
+TEST_F(Cli, BadSceneExitsTwoNamingFileAndKey) {
+  const fs::path scene = dir_ / "bad.json";
+  std::ofstream(scene) << R"({"time": {"end": 1}, "tank": {"width": 0.6, "height": 0.3},
+    "fluid": {"density": 1000, "viscosity": 1e-6, "blocks": []},
+    "solids": [{"min": [0.3, 0], "max": [0.304, 0.05], "poisson_ratio": 0.7}]})";
+  const Result r = slosh("run " + quote(scene.string()) + " --no-render --out " +
+                         quote((dir_ / "out").string()));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(scene.string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("key \"solids.0.poisson_ratio\""), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(Cli, MissingSceneAndUnknownSetExitTwo) {
+  Result r = slosh("run scenes/no_such_scene.json --no-render");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("no_such_scene.json"), std::string::npos) << r.output;
+  r = slosh("run scenes/hydrostatic.json --set tank.wdith=1 --no-render");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("key \"tank.wdith\""), std::string::npos) << r.output;
+  r = slosh("run scenes/hydrostatic.json --set time.end=-1 --no-render");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("key \"time.end\""), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, ShortHydrostaticRunWritesTheContract) {
+  const fs::path out = dir_ / "run dir";
+  const Result r = slosh("run scenes/hydrostatic.json --set time.end=0.02 --no-render --threads 2 --out " +
+                         quote(out.string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+
+  const json run = json::parse(read(out / "run.json"));
+  EXPECT_EQ(run["status"], "ok");
+  EXPECT_TRUE(run["version"].is_string());
+  EXPECT_EQ(run["scene"]["name"], "hydrostatic");
+  EXPECT_DOUBLE_EQ(run["scene"]["time"]["end"].get<double>(), 0.02);
+  EXPECT_TRUE(run["scene"]["tank"]["motion"].is_null());
+  EXPECT_EQ(run["scene"]["render"]["width"], 1280);  // defaults filled in
+  EXPECT_FALSE(run["scene"].contains("extends"));
+  EXPECT_GE(run["timing"]["wall_s"].get<double>(), 0);
+  EXPECT_GT(run["timing"]["steps"].get<long>(), 0);
+  EXPECT_GE(run["timing"]["simulated_s"].get<double>(), 0.02 - 1e-12);
+  EXPECT_GT(run["particles"]["fluid"].get<long>(), 1000);
+  EXPECT_EQ(run["particles"]["solid"].get<long>(), 0);
+  EXPECT_GT(run["particles"]["wall"].get<long>(), 0);
+  EXPECT_GT(run["n0"].get<double>(), 0);
+  EXPECT_GT(run["lambda"].get<double>(), 0);
+
+  std::ifstream probes(out / "probes.csv");
+  std::string header, line;
+  std::getline(probes, header);
+  EXPECT_EQ(header,
+            "t,roll_deg,tip_dx,tip_dy,wave_right,wave_left,p_right,broken_bonds,kinetic_energy");
+  int rows = 0;
+  double first_t = -1;
+  while (std::getline(probes, line)) {
+    if (line.empty()) continue;
+    if (rows == 0) first_t = std::stod(line.substr(0, line.find(',')));
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 8) << line;
+    ++rows;
+  }
+  EXPECT_EQ(first_t, 0.0);
+  EXPECT_GE(rows, 3);  // t = 0, 0.01, 0.02
+  EXPECT_TRUE(fs::exists(out / "snapshots" / "particles_000000.vtp"));
+  EXPECT_TRUE(fs::exists(out / "snapshots" / "particles.pvd"));
+}
+
+TEST_F(Cli, DamBreakWritesFrontColumn) {
+  const fs::path out = dir_ / "dam";
+  const Result r = slosh("run scenes/dam_break.json --set time.end=0.005 --set resolution.l0=0.008 "
+                         "--no-render --out " + quote(out.string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream probes(out / "probes.csv");
+  std::string header;
+  std::getline(probes, header);
+  EXPECT_EQ(header, "t,roll_deg,tip_dx,tip_dy,wave_right,wave_left,p_right,broken_bonds,"
+                    "kinetic_energy,front_x");
+}
+
+TEST_F(Cli, RenderOfAMissingRunFails) {
+  const Result r = slosh("render " + quote((dir_ / "nothing here").string()));
+  EXPECT_NE(r.status, 0) << r.output;
+}
