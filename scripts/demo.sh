@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Fresh Debian 12: install the packages, build, run the default demo scene and render its video.
+# Extra arguments go to `slosh run`, e.g. `bash scripts/demo.sh --set time.end=3`.
+set -euo pipefail
+
+SCENE="scenes/baffle_les.json"     # the default demo (README.md)
+FALLBACK="scenes/base_tank.json"   # if the baffle scene is missing from this checkout
+
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j2
+[ -f "$SCENE" ] || SCENE="$FALLBACK"
+build/slosh run "$SCENE" "$@"
+name="$(basename "$SCENE" .json)"
+echo "demo: the video is out/$name/video.mp4 (probe plots in out/$name/plots/)"
