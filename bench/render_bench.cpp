@@ -114,8 +114,9 @@ void update_markdown(const std::string& path, const std::string& key, const std:
   out << begin << "\n"
       << "Produced by `" << command << "` (bench/render_bench.cpp): a synthetic state of the paper's\n"
       << "benchmark size, coloured by pressure, lab frame, with the probe strip. `draw` is the OSMesa\n"
-      << "render into memory, `png` the PNG encode and write (stb_image_write).\n\n"
-      << "| configuration | particles drawn | frames | draw ms/frame | png ms/frame | total ms/frame | machine |\n"
+      << "render into memory, `png` the PNG encode and write (stb_image_write). `slosh render` overlaps the\n"
+      << "two (the PNG of one frame is written while the next is drawn).\n\n"
+      << "| configuration | particles drawn | frames | draw ms/frame | png ms/frame | total ms/frame | machine (1-min load) |\n"
       << "|---|---|---|---|---|---|---|\n";
   for (const std::string& r : rows) out << r << "\n";
   text.replace(b, e - b, out.str());
@@ -182,10 +183,13 @@ int main(int argc, char** argv) {
         machine = l.substr(l.find(':') + 2);
         break;
       }
+  std::string load = "?";
+  if (std::ifstream la("/proc/loadavg"); la) la >> load;  // other jobs on the machine skew the figures
   const std::string key = std::to_string(width) + "x" + std::to_string(height) + ", l0 = 2 mm";
   char row[512];
-  std::snprintf(row, sizeof row, "| %s | %ld | %d | %.1f | %.1f | %.1f | %s, %u threads |", key.c_str(), drawn,
-                frames, draw_ms, png_ms, draw_ms + png_ms, machine.c_str(), std::thread::hardware_concurrency());
+  std::snprintf(row, sizeof row, "| %s | %ld | %d | %.1f | %.1f | %.1f | %s, %u threads, load %s |", key.c_str(),
+                drawn, frames, draw_ms, png_ms, draw_ms + png_ms, machine.c_str(), std::thread::hardware_concurrency(),
+                load.c_str());
   update_markdown(markdown, key, row, command);
   std::printf("updated %s\n", markdown.c_str());
   return 0;

@@ -15,10 +15,13 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// printf-style number with a typographic minus, as on the chart ticks
 std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
-  return buf;
+  std::string s = buf;
+  if (!s.empty() && s[0] == '-') s.replace(0, 1, "\u2212");
+  return s;
 }
 
 // A value range shown in kPa when it reaches 10 kPa, so tick labels stay short.
@@ -240,7 +243,7 @@ struct FrameRenderer::Impl {
     for (double v : *t)
       if (std::isfinite(v)) t0 = std::min(t0, v), t1 = std::max(t1, v);
     if (!(t1 > t0)) t1 = t0 + 1;
-    const float fs = 15 * s;
+    const float fs = 17 * s;
     const bool tip = probes.has_values("tip_dx");
     Chart wave;
     wave.title = "wave height at the right wall";

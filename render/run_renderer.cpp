@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <stdexcept>
 
 #include "chart.h"
@@ -126,6 +127,10 @@ RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings 
 
   try {
     FrameRenderer renderer(settings);
+    // PNG encoding costs about as much as drawing: frame i is written on a second thread while
+    // frame i + 1 is drawn (declared in this order so the writer finishes before `written` goes)
+    Image written;
+    std::future<void> writing;
     const int total = static_cast<int>(entries.size());
     for (int i = 0; i < total; ++i) {
       const fs::path vtp = pvd.parent_path() / entries[static_cast<std::size_t>(i)].second;
@@ -137,10 +142,17 @@ RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings 
       }
       char name[32];
       std::snprintf(name, sizeof name, "frame_%06d.png", i);
-      write_png((frames / name).string(), renderer.render(snap, have_probes ? &probes : nullptr));
-      result.frames = i + 1;
+      const Image& image = renderer.render(snap, have_probes ? &probes : nullptr);
+      if (writing.valid()) writing.get();  // rethrows a failed write
+      written = image;
+      writing = std::async(std::launch::async, [&written, path = (frames / name).string()] {
+        write_png(path, written);
+      });
+      result.frames = i;  // frames finished writing
       if (options.progress) options.progress(i + 1, total);
     }
+    if (writing.valid()) writing.get();
+    result.frames = total;
     if (options.plots && have_probes)
       write_probe_plots(probes, (dir / "plots").string(), settings.scene_name, 1200, 600, settings.font_path);
   } catch (const std::exception& e) {

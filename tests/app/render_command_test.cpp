@@ -75,7 +75,8 @@ TEST(RenderCommand, BadKeysAreNamed) {
 }
 
 TEST(RenderCommand, ExitStatuses) {
-  const std::string dir = slosh::testing::temp_dir("app render $(x) dir");
+  const slosh::testing::ScopedDir tmp("app render $(x) dir");
+  const std::string dir = tmp.path();
   RenderRequest req;
   req.progress = false;
   EXPECT_EQ(slosh::render_run(dir + "/missing", req), 2);

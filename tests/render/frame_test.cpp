@@ -153,7 +153,8 @@ TEST(Frame, PngHasTheRequestedSize) {
   s.height = 187;
   s.probe_strip = true;
   FrameRenderer r(s);
-  const std::string dir = slosh::testing::temp_dir("png");
+  const slosh::testing::ScopedDir tmp("png");
+  const std::string dir = tmp.path();
   const std::string path = dir + "/frame.png";
   write_png(path, r.render(slosh::testing::tiny_snapshot(0.1, 5), nullptr));
   const auto [w, h] = png_size(path);

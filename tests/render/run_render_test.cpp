@@ -43,7 +43,7 @@ std::pair<int, std::string> run(const std::vector<std::string>& args, const std:
 }
 
 bool have(const std::string& program) {
-  return run({program, "-version"}, fs::temp_directory_path() / "slosh_have_probe.txt").first == 0;
+  return run({program, "-version"}, "/dev/null").first == 0;
 }
 
 RenderSettings tiny_settings(int w, int h) {
@@ -59,7 +59,8 @@ RenderSettings tiny_settings(int w, int h) {
 
 TEST(RunRender, StrangeDirectoryNameRendersFramesPlotsAndVideo) {
   if (!have("ffmpeg")) GTEST_SKIP() << "ffmpeg not installed";
-  const std::string dir = slosh::testing::temp_dir("run with spaces 'q' \"dq\" $(touch pwned) `x` 100%");
+  const slosh::testing::ScopedDir tmp("run with spaces 'q' \"dq\" $(touch pwned) `x` 100%");
+  const std::string dir = tmp.path();
   slosh::testing::make_tiny_run(dir, 4);
   int last_done = 0, last_total = 0;
   RunRenderOptions opt;
@@ -92,7 +93,8 @@ TEST(RunRender, StrangeDirectoryNameRendersFramesPlotsAndVideo) {
 }
 
 TEST(RunRender, RerenderWithFewerSnapshotsDropsStaleFrames) {
-  const std::string dir = slosh::testing::temp_dir("rerender");
+  const slosh::testing::ScopedDir tmp("rerender");
+  const std::string dir = tmp.path();
   slosh::testing::make_tiny_run(dir, 3);
   RunRenderOptions opt;
   opt.video = false;
@@ -105,7 +107,8 @@ TEST(RunRender, RerenderWithFewerSnapshotsDropsStaleFrames) {
 }
 
 TEST(RunRender, MissingFfmpegKeepsFramesAndReturns4) {
-  const std::string dir = slosh::testing::temp_dir("no ffmpeg");
+  const slosh::testing::ScopedDir tmp("no ffmpeg");
+  const std::string dir = tmp.path();
   slosh::testing::make_tiny_run(dir, 2);
   RunRenderOptions opt;
   opt.ffmpeg = "slosh-no-such-ffmpeg";
@@ -117,7 +120,8 @@ TEST(RunRender, MissingFfmpegKeepsFramesAndReturns4) {
 }
 
 TEST(RunRender, FailingFfmpegReportsItsExitStatus) {
-  const std::string dir = slosh::testing::temp_dir("bad ffmpeg");
+  const slosh::testing::ScopedDir tmp("bad ffmpeg");
+  const std::string dir = tmp.path();
   slosh::testing::make_tiny_run(dir, 2);
   RunRenderOptions opt;
   opt.ffmpeg = "false";  // exits with 1, like ffmpeg on an encoder error
@@ -128,7 +132,8 @@ TEST(RunRender, FailingFfmpegReportsItsExitStatus) {
 }
 
 TEST(RunRender, MissingInputsReturn2NamingTheFile) {
-  const std::string dir = slosh::testing::temp_dir("empty");
+  const slosh::testing::ScopedDir tmp("empty");
+  const std::string dir = tmp.path();
   RunRenderResult res = render_run_directory(dir + "/nope", tiny_settings(160, 90));
   EXPECT_EQ(res.code, 2);
   EXPECT_NE(res.message.find("nope"), std::string::npos);
@@ -144,7 +149,8 @@ TEST(RunRender, MissingInputsReturn2NamingTheFile) {
 }
 
 TEST(ProbeTable, ReadsColumnsWithEmptyCells) {
-  const std::string dir = slosh::testing::temp_dir("csv");
+  const slosh::testing::ScopedDir tmp("csv");
+  const std::string dir = tmp.path();
   std::ofstream(dir + "/probes.csv") << "t,roll_deg,tip_dx,wave_right\n0,0,,0.001\n0.1,1.5,,0.002\n";
   const ProbeTable t = read_probe_csv(dir + "/probes.csv");
   ASSERT_EQ(t.rows(), 2u);

@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "snapshot.h"
 
 namespace slosh::testing {
@@ -71,13 +73,28 @@ inline std::string make_tiny_run(const std::string& dir, int frames, const std::
   return dir;
 }
 
-// A fresh temporary directory for one test.
-inline std::string temp_dir(const std::string& name) {
-  namespace fs = std::filesystem;
-  const fs::path p = fs::temp_directory_path() / ("slosh_render_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
+// A fresh temporary directory for one test, removed afterwards unless the test failed (kept for
+// a look at the frames).
+class ScopedDir {
+ public:
+  explicit ScopedDir(const std::string& name)
+      : root_(std::filesystem::temp_directory_path() / ("slosh_render_test_" + std::to_string(::getpid()))),
+        path_(root_ / name) {
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScopedDir() {
+    if (::testing::Test::HasFailure()) return;
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+    std::filesystem::remove(root_, ec);  // only once empty
+  }
+  ScopedDir(const ScopedDir&) = delete;
+  ScopedDir& operator=(const ScopedDir&) = delete;
+  std::string path() const { return path_.string(); }
+
+ private:
+  std::filesystem::path root_, path_;
+};
 
 }  // namespace slosh::testing
