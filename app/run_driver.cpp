@@ -261,7 +261,7 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     if (snap_clock.due(t)) {
       char name[40];
       std::snprintf(name, sizeof name, "particles_%06ld.vtp", rec.snapshots);
-      write_vtp((snap_dir / name).string(), Snapshot{t, sim->roll_deg(), sim->state()});
+      write_vtp((snap_dir / name).string(), sim->snapshot());
       series.emplace_back(t, name);
       // rewritten after each snapshot so that a crash leaves a valid series
       const fs::path pvd = snap_dir / "particles.pvd";

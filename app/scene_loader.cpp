@@ -184,6 +184,12 @@ std::vector<KeySpec> make_schema() {
       .choices = {"density", "mixed"};
   add("pressure.gamma", KeyType::Number, d.pressure_gamma, "", "Eq. 34 relaxation gamma").lo =
       ge(0);
+  {
+    KeySpec& k = add("pressure.relaxation", KeyType::Number, d.pressure_relaxation, "",
+                     "scale of the Eq. 8 density source (0.2 as in Koshizuka's sample code)");
+    k.lo = gt(0);
+    k.hi = le(1);
+  }
   add("pressure.solver", KeyType::String, "cholmod", "",
       "\"cholmod\" (sparse Cholesky) or \"cg\" (preconditioned conjugate gradients)")
       .choices = {"cholmod", "cg"};
@@ -738,6 +744,7 @@ SceneDesc to_scene_desc(const json& r) {
   d.pressure_source =
       r["pressure"]["source"] == "mixed" ? PressureSource::Mixed : PressureSource::Density;
   d.pressure_gamma = r["pressure"]["gamma"];
+  d.pressure_relaxation = r["pressure"]["relaxation"];
   d.pressure_solver =
       r["pressure"]["solver"] == "cg" ? PressureSolverKind::Cg : PressureSolverKind::Cholmod;
   d.cg_tolerance = r["pressure"]["cg_tolerance"];

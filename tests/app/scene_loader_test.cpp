@@ -122,6 +122,7 @@ TEST_F(Loader, DefaultsFilledAndConsistentWithSceneDesc) {
   EXPECT_EQ(d.filter_width_factor, def.filter_width_factor);
   EXPECT_EQ(d.pressure_source, def.pressure_source);
   EXPECT_EQ(d.pressure_gamma, def.pressure_gamma);
+  EXPECT_EQ(d.pressure_relaxation, def.pressure_relaxation);
   EXPECT_EQ(d.pressure_solver, def.pressure_solver);
   EXPECT_EQ(d.cg_tolerance, def.cg_tolerance);
   EXPECT_EQ(d.collision_distance, def.collision_distance);
@@ -467,6 +468,9 @@ TEST(SceneFiles, ReadmeDocumentsEverySchemaKey) {
   for (const auto& spec : slosh::app::scene_schema())
     EXPECT_NE(readme.find("`" + spec.key + "`"), std::string::npos)
         << "scenes/README.md does not document `" << spec.key << "`";
+  // the table carries the schema's own defaults and ranges
+  EXPECT_NE(readme.find(slosh::app::schema_markdown()), std::string::npos)
+      << "the key table of scenes/README.md is stale: run scripts/update-scene-readme.sh";
 }
 
 TEST(Schema, KeysNormaliseAndEveryParentExists) {
