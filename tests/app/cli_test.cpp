@@ -158,3 +158,39 @@ TEST_F(Cli, RenderOfAMissingRunFails) {
   const Result r = slosh("render " + quote((dir_ / "nothing here").string()));
   EXPECT_NE(r.status, 0) << r.output;
 }
+
+TEST_F(Cli, SimulationFailureExitsThreeAndKeepsTheRun) {
+  // a 20 ms step throws the dam-break column out of the tank within a few steps
+  const fs::path out = dir_ / "fail";
+  const Result r = slosh("run scenes/dam_break.json --set time.fixed_dt=0.02 --set resolution.l0=0.01 "
+                         "--no-render --out " + quote(out.string()));
+  ASSERT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("failed at t = "), std::string::npos) << r.output;
+  const json run = json::parse(read(out / "run.json"));
+  EXPECT_EQ(run["status"], "failed");
+  EXPECT_TRUE(run["error"].is_string());
+  EXPECT_GT(run["timing"]["steps"].get<long>(), 0);
+  std::ifstream probes(out / "probes.csv");
+  std::string line;
+  int lines = 0;
+  while (std::getline(probes, line)) ++lines;
+  EXPECT_GE(lines, 2);  // header and the row at t = 0
+  EXPECT_TRUE(fs::exists(out / "snapshots" / "particles.pvd"));
+}
+
+#ifdef SLOSH_WITH_RENDER
+TEST_F(Cli, RunRendersFramesAndVideo) {
+  const fs::path out = dir_ / "rendered";
+  const Result r = slosh("run scenes/hydrostatic.json --set time.end=0.04 --set render.width=160 "
+                         "--set render.height=90 --out " + quote(out.string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out / "frames" / "frame_000000.png")) << r.output;
+  EXPECT_TRUE(fs::exists(out / "frames" / "frame_000001.png")) << r.output;  // t = 0, 1/30 s
+  EXPECT_TRUE(fs::exists(out / "video.mp4")) << r.output;
+  EXPECT_EQ(json::parse(read(out / "run.json"))["outputs"]["render"], "ok");
+
+  // render again, another field, in the tank frame
+  const Result again = slosh("render " + quote(out.string()) + " --field speed --frame tank");
+  EXPECT_EQ(again.status, 0) << again.output;
+}
+#endif
