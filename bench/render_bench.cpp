@@ -2,7 +2,8 @@
 // 0.609 x 0.345 m, oil 0.115 m deep, a 4 mm baffle at 1 mm spacing, three wall layers), rendered
 // N times at 1280x720; prints ms per frame (draw, PNG) and updates its row in BENCHMARKS.md.
 //
-//   slosh_render_bench [--frames N] [--width W] [--height H] [--out DIR] [--markdown FILE]
+//   slosh_render_bench [--frames N] [--width W] [--height H] [--field F] [--frame lab|tank]
+//                      [--out DIR] [--markdown FILE]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -113,7 +114,7 @@ void update_markdown(const std::string& path, const std::string& key, const std:
   std::ostringstream out;
   out << begin << "\n"
       << "Produced by `" << command << "` (bench/render_bench.cpp): a synthetic state of the paper's\n"
-      << "benchmark size, coloured by pressure, lab frame, with the probe strip. `draw` is the OSMesa\n"
+      << "benchmark size, with the probe strip. `draw` is the OSMesa\n"
       << "render into memory, `png` the PNG encode and write (stb_image_write). `slosh render` overlaps the\n"
       << "two (the PNG of one frame is written while the next is drawn).\n\n"
       << "| configuration | particles drawn | frames | draw ms/frame | png ms/frame | total ms/frame | machine (1-min load) |\n"
@@ -128,6 +129,7 @@ void update_markdown(const std::string& path, const std::string& key, const std:
 int main(int argc, char** argv) {
   int frames = 30, width = 1280, height = 720;
   std::string out_dir = "render_bench_out";
+  std::string field = "pressure", frame = "lab";
   std::string markdown = std::string(SLOSH_SOURCE_DIR) + "/BENCHMARKS.md";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -136,6 +138,8 @@ int main(int argc, char** argv) {
     else if (a == "--height") height = std::atoi(v.c_str());
     else if (a == "--out") out_dir = v;
     else if (a == "--markdown") markdown = v;
+    else if (a == "--field") field = v;
+    else if (a == "--frame") frame = v;
     else {
       std::cerr << "unknown option " << a << "\n";
       return 2;
@@ -154,6 +158,10 @@ int main(int argc, char** argv) {
   settings.height = height;
   settings.scene_name = "render benchmark (synthetic, l0 = 2 mm)";
   settings.max_roll_deg = 4.0;
+  if (!slosh::render::parse_field(field, settings.field) || !slosh::render::parse_view_frame(frame, settings.frame)) {
+    std::cerr << "--field pressure|stress|speed, --frame lab|tank\n";
+    return 2;
+  }
   std::filesystem::create_directories(out_dir);
   slosh::render::FrameRenderer renderer(settings);
 
@@ -185,7 +193,7 @@ int main(int argc, char** argv) {
       }
   std::string load = "?";
   if (std::ifstream la("/proc/loadavg"); la) la >> load;  // other jobs on the machine skew the figures
-  const std::string key = std::to_string(width) + "x" + std::to_string(height) + ", l0 = 2 mm";
+  const std::string key = std::to_string(width) + "x" + std::to_string(height) + ", l0 = 2 mm, " + field + ", " + frame;
   char row[512];
   std::snprintf(row, sizeof row, "| %s | %ld | %d | %.1f | %.1f | %.1f | %s, %u threads, load %s |", key.c_str(),
                 drawn, frames, draw_ms, png_ms, draw_ms + png_ms, machine.c_str(), std::thread::hardware_concurrency(),

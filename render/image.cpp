@@ -3,6 +3,30 @@
 
 #include <stdexcept>
 
+#include <zlib.h>
+
+#include <cstdlib>
+
+namespace {
+
+// zlib's deflate instead of stb's own: PNG encoding is about half of a frame's cost. Level 2 makes
+// files within 2 % of level 6 on our frames (312 vs 307 kB, stb's own: 359 kB) in less time.
+// Returns malloc'd memory, which stb frees.
+unsigned char* zlib_compress(unsigned char* data, int len, int* out_len, int /*quality*/) {
+  uLongf size = compressBound(static_cast<uLong>(len));
+  auto* out = static_cast<unsigned char*>(std::malloc(size));
+  if (!out) return nullptr;
+  if (compress2(out, &size, data, static_cast<uLong>(len), 2) != Z_OK) {
+    std::free(out);
+    return nullptr;
+  }
+  *out_len = static_cast<int>(size);
+  return out;
+}
+
+}  // namespace
+
+#define STBIW_ZLIB_COMPRESS zlib_compress
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STBI_WRITE_NO_STDIO_FILE_NAMES_WIDE
 #if defined(__GNUC__)
