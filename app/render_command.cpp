@@ -121,7 +121,7 @@ int render_run(const std::string& run_dir, const RenderRequest& req) {
   options.ffmpeg = req.ffmpeg;
   const bool tty = isatty(STDERR_FILENO) != 0;
   if (req.progress)
-    options.progress = [tty](int done, int total) {
+    options.progress = [tty, video = req.video](int done, int total) {
       // a live counter on a terminal, about ten lines in a log
       if (tty) {
         std::fprintf(stderr, "\rrendering frames %d/%d", done, total);
@@ -129,6 +129,7 @@ int render_run(const std::string& run_dir, const RenderRequest& req) {
       } else if (done == total || done % std::max(1, total / 10) == 0) {
         std::fprintf(stderr, "rendering frames %d/%d\n", done, total);
       }
+      if (done == total && video) std::fprintf(stderr, "encoding video.mp4 (ffmpeg, libx264)\n");
     };
   const render::RunRenderResult result = render::render_run_directory(run_dir, settings, options);
   for (const std::string& w : result.warnings) std::cerr << "slosh render: warning: " << w << "\n";
