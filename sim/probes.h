@@ -17,3 +17,23 @@ struct Probes {
 };
 
 }  // namespace slosh
+
+#include <Eigen/Core>
+
+#include "particle_setup.h"
+#include "particles.h"
+
+namespace slosh {
+
+struct ProbeSettings {
+  double l0 = 0.004, density = 1000, n0 = 1;
+  double sensor_y = 0.015;  // m
+  bool front = false;
+};
+
+// Wave heights, wall pressure, kinetic energy and dam-break front from the particle state
+// (tip displacement and broken bonds come from the solids).
+Probes measure_fluid_probes(const ParticleState& s, const TankLayout& layout,
+                            const ProbeSettings& set);
+
+}  // namespace slosh

@@ -35,7 +35,8 @@ struct SceneDesc {
 
   // resolution
   double l0 = 0.004;        // m, fluid particle spacing
-  double re_factor = 2.1;   // re = re_factor * l0
+  double re_factor = 2.1;   // re = re_factor * l0 (number density, gradient)
+  double re_laplacian_factor = 3.1;  // Laplacian radius / l0 (Koshizuka's standard MPS)
   double beta = 0.97;       // free-surface threshold on n*/n0
 
   // time
@@ -67,6 +68,7 @@ struct SceneDesc {
   double filter_width_factor = 1.0;  // Delta = factor * l0
   PressureSource pressure_source = PressureSource::Density;
   double pressure_gamma = 0.01;  // Eq. 34 relaxation
+  double pressure_relaxation = 0.2;  // Eq. 8 source scale (Koshizuka's sample code uses 0.2)
   PressureSolverKind pressure_solver = PressureSolverKind::Cholmod;
   double cg_tolerance = 1e-8;
   double collision_distance = 0.5;   // in units of l0 (Eqs. 28-31)

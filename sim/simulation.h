@@ -9,6 +9,7 @@
 #include "particles.h"
 #include "probes.h"
 #include "scene.h"
+#include "snapshot.h"
 
 namespace slosh {
 
@@ -45,6 +46,9 @@ class Simulation {
   ParticleCounts counts() const;
   const StageTimings& timings() const;
   Probes probes() const;  // evaluated at time()
+  // What output and rendering see: fluid, wall and dummy particles plus the solids at their own
+  // (finer) spacing with stress and broken bonds. Write this, not state(), to snapshots.
+  Snapshot snapshot() const;
   double n0() const;
   double lambda() const;
 

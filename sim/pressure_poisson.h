@@ -1,0 +1,53 @@
+// Implicit pressure Poisson equation (Yang et al. 2018, Eq. 8 and the improved Eq. 34) with the
+// free-surface condition of Eq. 11. Every particle but the dummies is treated as fluid (the
+// paper's FSI step 1). With surface pressures eliminated (p = 0) the Laplacian of Eq. 6 gives
+//   sum_j w_ij (p_i - p_j) = -(lambda n0 / 2d) * rhs_i   (Laplacian radius for w, n0, lambda),
+// a symmetric, diagonally dominant M-matrix: SPD, so Cholesky or CG apply.
+//   Eq. 8:  rhs_i = -alpha rho/dt^2 (n*_i - n0)/n0, alpha the relaxation of Koshizuka's sample
+//           code (without it the density error of each step returns as velocity noise ~ l0/dt)
+//   Eq. 34: rhs_i =  rho/dt div(v*)_i - gamma rho/dt^2 (n*_i - n0)/n0
+// Negative pressures are clipped to zero after the solve (no tension in the particle fluid).
+#pragma once
+
+#include <Eigen/Sparse>
+#include <vector>
+
+#include "neighbour_grid.h"
+#include "particles.h"
+#include "pressure_solver.h"
+#include "scene.h"
+
+namespace slosh {
+
+struct PpeSettings {
+  double density = 1000;  // kg/m^3
+  double dt = 1e-3;       // s
+  double n0 = 1;                  // number density radius (source, surface)
+  double n0_lap = 1, lambda = 1;  // Laplacian radius
+  double beta = 0.97;
+  PressureSource source = PressureSource::Density;
+  double gamma = 0.01;
+  double relaxation = 1.0;  // scales the Eq. 8 source
+};
+
+struct PpeSystem {
+  std::vector<int> unknown_of;   // particle -> row, -1 if Dirichlet or dummy
+  std::vector<int> particle_of;  // row -> particle
+  std::vector<char> surface;     // particle is on the free surface (Eq. 11)
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::SparseMatrix<double> A;
+  Eigen::VectorXd b, x;
+};
+
+// Eq. 11: n*_i < beta n0 marks a surface particle (dummies never take part).
+void detect_free_surface(const Eigen::VectorXd& n, const std::vector<Kind>& kind, double threshold,
+                         std::vector<char>& surface);
+
+// Builds A and b at the predicted positions; v_star is used by the mixed source only.
+void assemble_ppe(const NeighbourList& nl, const ParticleState& s, const Eigen::Matrix2Xd& v_star,
+                  const PpeSettings& set, PpeSystem& sys);
+
+// Solves and scatters into p (0 on the surface and for dummies, negatives clipped).
+void solve_ppe(PpeSystem& sys, PressureSolver& solver, Eigen::VectorXd& p);
+
+}  // namespace slosh

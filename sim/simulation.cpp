@@ -1,0 +1,235 @@
+#include "simulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "collision.h"
+#include "kernel.h"
+#include "mps_operators.h"
+#include "neighbour_grid.h"
+#include "particle_setup.h"
+#include "pressure_poisson.h"
+#include "pressure_solver.h"
+#include "tank_motion.h"
+
+namespace slosh {
+namespace {
+
+class StageClock {
+ public:
+  explicit StageClock(double& into) : into_(into), start_(std::chrono::steady_clock::now()) {}
+  ~StageClock() {
+    into_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  double& into_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+struct Simulation::Impl {
+  SceneDesc sc;
+  KernelConstants kc;      // number density and gradient radius
+  KernelConstants kc_lap;  // Laplacian radius
+  TankMotion motion;
+  TankLayout layout;
+  ParticleState s;
+  NeighbourList nl;
+  PpeSystem ppe;
+  std::unique_ptr<PressureSolver> solver;
+  std::vector<char> movable;  // fluid particles: moved by the fluid equations
+  Eigen::VectorXd mass;
+  Eigen::Matrix2Xd x_old, v_star, scratch;
+  double t = 0, dt = 0;
+  long steps = 0;
+  StageTimings timings;
+
+  explicit Impl(const SceneDesc& scene) : sc(scene) {
+    s = build_particles(sc, layout);
+    kc = reference_constants(sc.l0, sc.re_factor * sc.l0);
+    kc_lap = reference_constants(sc.l0, sc.re_laplacian_factor * sc.l0);
+    motion = TankMotion(sc.tank_moving, sc.roll_amplitude_deg, sc.roll_period, sc.gravity,
+                        Eigen::Vector2d(layout.width / 2, 0));
+    const double margin = 4 * sc.l0;
+    nl.set_box(Eigen::Vector2d(-margin, -margin),
+               Eigen::Vector2d(layout.width + margin, layout.height + margin), kc.re, kc_lap.re);
+    solver = make_pressure_solver(sc.pressure_solver, sc.cg_tolerance);
+    const auto count = s.size();
+    movable.assign(static_cast<std::size_t>(count), 0);
+    mass.setConstant(count, sc.density * sc.l0 * sc.l0);
+    for (Eigen::Index i = 0; i < count; ++i) movable[i] = s.kind[i] == Kind::Fluid;
+    nl.build(s.x);
+    number_density(nl, s.n);
+    dt = choose_dt();
+  }
+
+  double choose_dt() const {
+    if (sc.fixed_dt) return *sc.fixed_dt;
+    double vmax = 0;
+    for (Eigen::Index i = 0; i < s.size(); ++i)
+      if (movable[i]) vmax = std::max(vmax, s.v.col(i).norm());
+    double step = sc.dt_max;
+    if (vmax > 0) step = std::min(step, sc.courant * sc.l0 / vmax);
+    if (sc.viscosity > 0) step = std::min(step, 0.2 * sc.l0 * sc.l0 / sc.viscosity);
+    return step;
+  }
+
+  void fail(const std::string& why) const {
+    throw SimulationError("step " + std::to_string(steps) + ", t = " + std::to_string(t) +
+                          " s: " + why);
+  }
+
+  void build_neighbours(const Eigen::Matrix2Xd& x) {
+    StageClock clock(timings.neighbours);
+    try {
+      nl.build(x);
+    } catch (const std::runtime_error& e) {
+      fail(e.what());
+    }
+  }
+
+  // explicit stage (Eq. 27 without F_sps): viscosity and body forces in the tank frame
+  void explicit_forces() {
+    StageClock clock(timings.explicit_forces);
+    const int count = static_cast<int>(s.size());
+    v_star = s.v;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < count; ++i) {
+      if (!movable[i]) continue;
+      const Eigen::Vector2d a = sc.viscosity * laplacian(nl, s.kind, s.v, i, kc_lap.lambda, kc_lap.n0) +
+                                motion.acceleration(t, s.x.col(i), s.v.col(i));
+      v_star.col(i) = s.v.col(i) + dt * a;
+    }
+  }
+
+  void pressure_stage() {
+    StageClock clock(timings.pressure);
+    number_density(nl, s.n);
+    PpeSettings set;
+    set.density = sc.density;
+    set.dt = dt;
+    set.n0 = kc.n0;
+    set.n0_lap = kc_lap.n0;
+    set.lambda = kc_lap.lambda;
+    set.beta = sc.beta;
+    set.source = sc.pressure_source;
+    set.gamma = sc.pressure_gamma;
+    set.relaxation = sc.pressure_relaxation;
+    assemble_ppe(nl, s, v_star, set, ppe);
+    try {
+      solve_ppe(ppe, *solver, s.p);
+    } catch (const std::runtime_error& e) {
+      fail(std::string("pressure solve: ") + e.what());
+    }
+  }
+
+  // Eq. 9 and Eq. 10: v = v* - dt/rho grad p, r = r^n + dt v
+  void correct_velocities() {
+    StageClock clock(timings.pressure);
+    const int count = static_cast<int>(s.size());
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < count; ++i) {
+      if (!movable[i]) continue;
+      s.v.col(i) = v_star.col(i) - dt / sc.density * pressure_gradient(nl, s.kind, s.p, i, kc.n0);
+      s.x.col(i) = x_old.col(i) + dt * s.v.col(i);
+    }
+  }
+
+  // last line of defence behind walls and collisions: reflect off the tank's inner faces
+  void keep_inside(Eigen::Matrix2Xd& x, Eigen::Matrix2Xd& v) const {
+    for (Eigen::Index i = 0; i < s.size(); ++i) {
+      if (!movable[i]) continue;
+      for (int d = 0; d < 2; ++d) {
+        const double hi = d == 0 ? layout.width : layout.height;
+        if (x(d, i) < 0) {
+          x(d, i) = 0.05 * sc.l0;
+          v(d, i) = std::abs(v(d, i)) * sc.collision_restitution;
+        } else if (x(d, i) > hi) {
+          x(d, i) = hi - 0.05 * sc.l0;
+          v(d, i) = -std::abs(v(d, i)) * sc.collision_restitution;
+        }
+      }
+    }
+  }
+
+  void check_state() const {
+    double vmax = 0;
+    for (Eigen::Index i = 0; i < s.size(); ++i) {
+      if (!std::isfinite(s.x(0, i) + s.x(1, i) + s.v(0, i) + s.v(1, i) + s.p[i]))
+        fail("non-finite value at particle " + std::to_string(i));
+      vmax = std::max(vmax, s.v.col(i).norm());
+    }
+    const double limit = 50.0 * std::sqrt(sc.gravity * layout.height);
+    if (vmax > limit)
+      fail("blow-up: speed " + std::to_string(vmax) + " m/s exceeds " + std::to_string(limit) +
+           " m/s (try a smaller time.fixed_dt or time.courant)");
+  }
+
+  // collision correction (Eqs. 28-31) on the predicted state, before the pressure sees it
+  void collisions() {
+    StageClock clock(timings.correction);
+    CollisionSettings cs{sc.collision_distance * sc.l0, sc.collision_restitution, dt};
+    collision_correction(nl, movable, mass, cs, s.x, v_star, scratch);
+    keep_inside(s.x, v_star);
+    nl.refresh(s.x);
+  }
+
+  void step() {
+    build_neighbours(s.x);
+    x_old = s.x;
+    explicit_forces();
+    // predicted positions r* = r^n + dt v*
+    for (Eigen::Index i = 0; i < s.size(); ++i)
+      if (movable[i]) s.x.col(i) = x_old.col(i) + dt * v_star.col(i);
+    build_neighbours(s.x);
+    collisions();
+    x_old = s.x - dt * v_star;  // the collision moved r*: keep r* = r^n + dt v*
+    pressure_stage();
+    correct_velocities();
+    keep_inside(s.x, s.v);
+    t += dt;
+    ++steps;
+    check_state();
+    dt = choose_dt();
+  }
+};
+
+Simulation::Simulation(const SceneDesc& scene) : impl_(std::make_unique<Impl>(scene)) {}
+Simulation::~Simulation() = default;
+void Simulation::step() { impl_->step(); }
+double Simulation::time() const { return impl_->t; }
+double Simulation::dt() const { return impl_->dt; }
+long Simulation::steps() const { return impl_->steps; }
+double Simulation::roll_deg() const { return impl_->motion.theta(impl_->t) * 180.0 / M_PI; }
+const ParticleState& Simulation::state() const { return impl_->s; }
+const SceneDesc& Simulation::scene() const { return impl_->sc; }
+const StageTimings& Simulation::timings() const { return impl_->timings; }
+double Simulation::n0() const { return impl_->kc.n0; }
+double Simulation::lambda() const { return impl_->kc.lambda; }
+
+ParticleCounts Simulation::counts() const {
+  ParticleCounts c;
+  for (auto k : impl_->s.kind) {
+    if (k == Kind::Fluid) ++c.fluid;
+    if (k == Kind::Wall) ++c.wall;
+    if (k == Kind::Dummy) ++c.dummy;
+    if (k == Kind::Solid) ++c.solid;
+  }
+  return c;
+}
+
+Probes Simulation::probes() const {
+  const auto& im = *impl_;
+  ProbeSettings ps{im.sc.l0, im.sc.density, im.kc.n0, im.sc.pressure_sensor_y, im.sc.dam_break_front};
+  Probes p = measure_fluid_probes(im.s, im.layout, ps);
+  p.t = im.t;
+  p.roll_deg = roll_deg();
+  return p;
+}
+
+Snapshot Simulation::snapshot() const { return {impl_->t, roll_deg(), impl_->s}; }
+
+}  // namespace slosh
