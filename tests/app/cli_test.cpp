@@ -1,5 +1,6 @@
 // The real `slosh` binary: exit statuses, messages and the run directory contract (DESIGN.md 4).
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -52,7 +53,7 @@ class Cli : public ::testing::Test {
     ASSERT_TRUE(fs::exists(SLOSH_BINARY)) << "slosh not built: " << SLOSH_BINARY;
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     // a space in the path: run directories with spaces must work
-    dir_ = fs::temp_directory_path() / ("slosh cli " + std::string(info->name()));
+    dir_ = fs::temp_directory_path() / ("slosh cli " + std::string(info->name()) + " " + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -1,5 +1,6 @@
 // The scene loader: defaults, extends, --set, and error messages that name the file and the key.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -21,7 +22,7 @@ class Loader : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("slosh_loader_" + std::string(info->name()));
+    dir_ = fs::temp_directory_path() / ("slosh_loader_" + std::string(info->name()) + "_" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
