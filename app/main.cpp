@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   run->add_flag("--no-render", no_render, "skip frames and video (snapshots are still written)");
   run->add_option("--threads,-j", threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1, 1024))
       ->type_name("N");
 
   CLI::App* rend = app.add_subcommand("render", "draw the frames and video.mp4 of a run directory");
