@@ -209,6 +209,14 @@ void Canvas::rect_outline(float x0, float y0, float x1, float y1, float width, C
   rect(x1 - h, y0 + h, x1 + h, y1 - h, c);
 }
 
+void Canvas::triangle(Point a, Point b, Point c, Color col) {
+  const Vertex va = Impl::vtx(a.x, a.y, 0, 0, kHuge, -kHuge, col);
+  const Vertex vb = Impl::vtx(b.x, b.y, 0, 0, kHuge, -kHuge, col);
+  const Vertex vc = Impl::vtx(c.x, c.y, 0, 0, kHuge, -kHuge, col);
+  impl_->verts.insert(impl_->verts.end(), {va, vb, vc});
+  polyline({a, b, c, a}, 1.0f, col);
+}
+
 void Canvas::text(float x, float y, const std::string& s, float size, Color c, Align align) {
   impl_->texts.push_back({x, y, size, s, c.rgb(), align});
 }

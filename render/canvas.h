@@ -45,6 +45,8 @@ class Canvas {
   void line(Point a, Point b, float width, Color c);
   void polyline(const std::vector<Point>& points, float width, Color c);
   void rect_outline(float x0, float y0, float x1, float y1, float width, Color c);
+  // Filled, with a thin anti-aliased rim.
+  void triangle(Point a, Point b, Point c, Color col);
   void text(float x, float y, const std::string& s, float size, Color c, Align align = Align::Left);
   // Draws everything queued since begin() and returns the picture (valid until the next begin()).
   const Image& finish();

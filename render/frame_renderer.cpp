@@ -76,8 +76,11 @@ struct FrameRenderer::Impl {
   }
 
   // Fits the tank (plus a wall margin) rolled by -max, 0 and +max into the view box.
+  // room around the inner tank for the wall particles and the pivot, m
+  double margin() const { return 0.03 * std::max(set.tank_width, set.tank_height); }
+
   void fit() {
-    const double m = 0.03 * std::max(set.tank_width, set.tank_height);
+    const double m = margin();
     const double max_roll = set.frame == ViewFrame::Lab ? std::abs(set.max_roll_deg) : 0.0;
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
     for (double a : {-max_roll, 0.0, max_roll})
@@ -120,12 +123,23 @@ struct FrameRenderer::Impl {
     const ParticleState& st = snap.state;
     const Eigen::Index n = st.size();
     // walls under the fluid, the baffle over it, broken-bond markers over everything
+    const auto radius = [&](Eigen::Index i) {
+      return std::max(0.5f, static_cast<float>(0.5 * st.spacing[i] * scale));
+    };
     for (Kind pass : {Kind::Wall, Kind::Fluid, Kind::Solid}) {
+      if (pass == Kind::Solid) {
+        // a dark halo under the solid's discs outlines the baffle as one body, so it stands out
+        // even where its stress colour matches the fluid's pressure colour
+        for (Eigen::Index i = 0; i < n; ++i) {
+          if (st.kind[static_cast<std::size_t>(i)] != Kind::Solid) continue;
+          const Point p = to_pixel(st.x(0, i), st.x(1, i), snap.roll_deg);
+          canvas.disc(p.x, p.y, radius(i) + std::max(1.0f, 1.2f * s), pal.solid_outline);
+        }
+      }
       for (Eigen::Index i = 0; i < n; ++i) {
         if (st.kind[static_cast<std::size_t>(i)] != pass) continue;
         const Point p = to_pixel(st.x(0, i), st.x(1, i), snap.roll_deg);
-        const float r = std::max(0.5f, static_cast<float>(0.5 * st.spacing[i] * scale));
-        canvas.disc(p.x, p.y, r, particle_color(st, i));
+        canvas.disc(p.x, p.y, radius(i), particle_color(st, i));
       }
     }
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -142,10 +156,10 @@ struct FrameRenderer::Impl {
     std::vector<Point> outline{to_pixel(0, 0, roll_deg), to_pixel(W, 0, roll_deg), to_pixel(W, H, roll_deg),
                                to_pixel(0, H, roll_deg), to_pixel(0, 0, roll_deg)};
     canvas.polyline(outline, std::max(1.5f, 2.0f * s), pal.tank_outline);
-    // the roll pivot at the bottom mid-point
-    const Point pv = to_pixel(0.5 * W, 0, roll_deg);
-    canvas.disc(pv.x, pv.y, 5 * s, pal.tank_outline);
-    canvas.disc(pv.x, pv.y, 2.5f * s, pal.background);
+    // the roll pivot: a wedge under the bottom mid-point, outside the walls so it hides nothing
+    const double m = margin();
+    canvas.triangle(to_pixel(0.5 * W, -0.45 * m, roll_deg), to_pixel(0.5 * W - 0.4 * m, -m, roll_deg),
+                    to_pixel(0.5 * W + 0.4 * m, -m, roll_deg), pal.tank_outline);
   }
 
   // Gravity as seen in the view: straight down in the lab, tilted by -roll in the tank frame.

@@ -48,6 +48,7 @@ struct Palette {
   Color fluid_plain{0.62f, 0.76f, 0.90f};  // fluid when the field is the solid's stress
   Color tank_outline{0.15f, 0.15f, 0.15f};
   Color broken{0.90f, 0.05f, 0.10f};
+  Color solid_outline{0.12f, 0.12f, 0.12f};
   Color text{0.08f, 0.08f, 0.08f};
 };
 
