@@ -7,10 +7,11 @@ SCENE="scenes/baffle_les.json"     # the default demo (README.md)
 FALLBACK="scenes/base_tank.json"   # if the baffle scene is missing from this checkout
 
 cd "$(dirname "$0")/.."
+BUILD="${BUILD_DIR:-build}"   # build directory (override with BUILD_DIR=...)
 bash scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
-cmake --build build -j2
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$BUILD" -j2
 [ -f "$SCENE" ] || SCENE="$FALLBACK"
-build/slosh run "$SCENE" "$@"
+"$BUILD/slosh" run "$SCENE" "$@"
 name="$(basename "$SCENE" .json)"
-echo "demo: the video is out/$name/video.mp4 (probe plots in out/$name/plots/)"
+echo "demo: the video is out/$name/video.mp4, probe plots in out/$name/plots/ (unless --out was given)"

@@ -4,7 +4,8 @@
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
+BUILD="${BUILD_DIR:-build}"   # build directory (override with BUILD_DIR=...)
 bash scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
-cmake --build build -j2
-ctest --test-dir build -LE validation --output-on-failure -j2 "$@"
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$BUILD" -j2
+ctest --test-dir "$BUILD" -LE validation --output-on-failure -j2 "$@"
