@@ -11,6 +11,7 @@
 #include <GL/glext.h>
 
 #include <cmath>
+#include <cstddef>
 #include <stdexcept>
 
 namespace slosh::render {
@@ -96,6 +97,15 @@ struct Canvas::Impl {
     image.width = w;
     image.height = h;
     image.rgba.assign(static_cast<std::size_t>(w) * h * 4, 0);
+    try {
+      setup_program();
+    } catch (...) {
+      OSMesaDestroyContext(ctx);  // the destructor does not run for a half-built Impl
+      throw;
+    }
+  }
+
+  void setup_program() {
     make_current();
     GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader);
     GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader);
@@ -118,7 +128,7 @@ struct Canvas::Impl {
 
   ~Impl() {
     if (ctx) {
-      make_current();
+      OSMesaMakeCurrent(ctx, image.rgba.data(), GL_UNSIGNED_BYTE, w, h);  // no throw here
       glDeleteBuffers(1, &vbo);
       glDeleteProgram(program);
       OSMesaDestroyContext(ctx);
@@ -167,7 +177,7 @@ void Canvas::begin(Color background) {
 }
 
 void Canvas::rect(float x0, float y0, float x1, float y1, Color c) {
-  // l = 0 with an infinite radius: full coverage; edges stay pixel-exact for axis-aligned boxes
+  // l = 0 with an infinite radius: full coverage, edges on pixel centres (exact for whole pixels)
   Impl& m = *impl_;
   m.quad(Impl::vtx(x0, y0, 0, 0, kHuge, -kHuge, c), Impl::vtx(x1, y0, 0, 0, kHuge, -kHuge, c),
          Impl::vtx(x1, y1, 0, 0, kHuge, -kHuge, c), Impl::vtx(x0, y1, 0, 0, kHuge, -kHuge, c));

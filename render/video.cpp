@@ -9,6 +9,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -32,6 +33,15 @@ std::string log_tail(const std::string& path, std::size_t lines) {
 }  // namespace
 
 VideoResult encode_video(const std::string& run_dir, int fps, const std::string& ffmpeg) {
+  VideoResult result;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(run_dir, ec)) {
+    // checked here: a failed chdir would look like a missing ffmpeg (both ENOENT)
+    result.status = VideoResult::Status::Failed;
+    result.exit_code = -1;
+    result.message = "run directory not found: " + run_dir;
+    return result;
+  }
   const std::string rate = std::to_string(fps > 0 ? fps : 30);
   // paths relative to run_dir (the child's working directory)
   std::vector<std::string> args = {ffmpeg, "-nostdin", "-hide_banner", "-loglevel", "error", "-y",
@@ -56,7 +66,6 @@ VideoResult encode_video(const std::string& run_dir, int fps, const std::string&
   pid_t pid = 0;
   const int rc = posix_spawnp(&pid, ffmpeg.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
-  VideoResult result;
   if (rc != 0) {
     result.status = rc == ENOENT ? VideoResult::Status::NotFound : VideoResult::Status::Failed;
     result.exit_code = -1;
