@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   CLI::App app{"slosh: 2D MPS-FSI sloshing simulator (Yang et al. 2018) for a rolling tank with an "
                "elastic baffle, with a headless renderer."};
   app.require_subcommand(1);
+  app.set_version_flag("--version", SLOSH_VERSION);
 
   CLI::App* run = app.add_subcommand("run", "simulate a scene; writes run.json, probes.csv, "
                                             "snapshots/ and (unless --no-render) frames/ and "
