@@ -17,19 +17,25 @@ const Color kCursor{0.85f, 0.1f, 0.1f};
 }  // namespace
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
-  std::vector<double> ticks;
-  if (!(hi > lo) || target < 1) return ticks;
-  const double raw = (hi - lo) / target;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = mag;
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * mag >= raw) {
-      step = m * mag;
-      break;
+  if (!(hi > lo) || target < 1) return {};
+  const auto ticks_for = [&](double step) {
+    std::vector<double> t;
+    for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
+      t.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+    return t;
+  };
+  // of the 1-2-5 steps near the raw step, the one whose tick count is closest to the target
+  // (at least two ticks; the smaller step on a tie)
+  const double mag = std::pow(10.0, std::floor(std::log10((hi - lo) / target)));
+  std::vector<double> best;
+  int best_miss = 1 << 30;
+  for (double scale : {10.0, 1.0, 0.1})
+    for (double m : {5.0, 2.0, 1.0}) {
+      std::vector<double> t = ticks_for(m * scale * mag);
+      const int miss = std::abs(static_cast<int>(t.size()) - target);
+      if (t.size() >= 2 && miss <= best_miss) best = std::move(t), best_miss = miss;
     }
-  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
-    ticks.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
-  return ticks;
+  return best.empty() ? ticks_for(0.1 * mag) : best;
 }
 
 std::string format_tick(double value, double step) {
@@ -59,9 +65,13 @@ void draw_chart(Canvas& canvas, const Chart& chart, Box box, float font_size) {
     lo = lo < 0 ? lo - pad : lo;
     hi += pad;
   }
-  const std::vector<double> yt = nice_ticks(lo, hi, 4);
+  // tick counts follow the space: about one y label per 2.6 text lines, one x label per 6 ems
+  const float ph = box.y1 - box.y0 - 3.9f * font_size;
+  const std::vector<double> yt =
+      nice_ticks(lo, hi, std::clamp(static_cast<int>(ph / (2.6f * font_size)), 3, 10));
   const double ystep = yt.size() > 1 ? yt[1] - yt[0] : hi - lo;
-  const std::vector<double> xt = nice_ticks(chart.x_min, chart.x_max, 6);
+  const std::vector<double> xt = nice_ticks(
+      chart.x_min, chart.x_max, std::clamp(static_cast<int>((box.x1 - box.x0) / (6 * font_size)), 3, 12));
   const double xstep = xt.size() > 1 ? xt[1] - xt[0] : chart.x_max - chart.x_min;
 
   // plot area: room for the title above, tick labels left and below

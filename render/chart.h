@@ -34,7 +34,7 @@ struct Box {
 // Draws axes, ticks, labels, series and cursor inside box; text height font_size pixels.
 void draw_chart(Canvas& canvas, const Chart& chart, Box box, float font_size);
 
-// Ticks at 1, 2 or 5 x 10^k covering [lo, hi] with about `target` intervals.
+// Ticks at multiples of 1, 2 or 5 x 10^k inside [lo, hi], about `target` of them (at least 2).
 std::vector<double> nice_ticks(double lo, double hi, int target);
 // Tick label with as many decimals as the step needs.
 std::string format_tick(double value, double step);
