@@ -19,13 +19,15 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void plot(Canvas& canvas, Chart chart, const std::string& heading, const std::string& path) {
-  const float s = canvas.height() / 600.f;
-  canvas.begin(Color{1, 1, 1});
-  canvas.text(20 * s, 36 * s, heading, 26 * s, Color{0.08f, 0.08f, 0.08f});
-  draw_chart(canvas, chart, {16 * s, 56 * s, canvas.width() - 16 * s, canvas.height() - 10 * s}, 20 * s);
-  write_png(path, canvas.finish());
-}
+// One plot file: which columns it shows, in which unit.
+struct PlotSpec {
+  const char* file;
+  const char* heading;  // after the scene name
+  const char* title;
+  const char* unit;
+  double scale;  // SI value -> unit
+  std::vector<std::pair<const char*, Color>> columns;
+};
 
 }  // namespace
 
@@ -37,43 +39,30 @@ std::vector<std::string> write_probe_plots(const ProbeTable& probes, const std::
   if (!t || t->empty()) return written;
   fs::create_directories(plots_dir);
   Canvas canvas(width, height, font_path);
-  Chart base;
-  base.x_min = *std::min_element(t->begin(), t->end());
-  base.x_max = std::max(*std::max_element(t->begin(), t->end()), base.x_min + 1e-9);
+  const float s = height / 600.f;
   const Color blue{0.05f, 0.35f, 0.65f}, orange{0.80f, 0.35f, 0.05f}, green{0.10f, 0.55f, 0.25f};
-  if (probes.has_values("tip_dx") || probes.has_values("tip_dy")) {
-    Chart c = base;
-    c.title = "baffle tip displacement";
-    c.y_label = "mm";
-    c.series = {{"tip_dx", t, probes.column("tip_dx"), 1000.0, orange},
-                {"tip_dy", t, probes.column("tip_dy"), 1000.0, blue}};
-    plot(canvas, c, scene_name + ": baffle tip", plots_dir + "/tip.png");
-    written.push_back(plots_dir + "/tip.png");
-  }
-  if (probes.has_values("wave_right") || probes.has_values("wave_left")) {
-    Chart c = base;
-    c.title = "free-surface elevation at the walls";
-    c.y_label = "mm";
-    c.series = {{"wave_right", t, probes.column("wave_right"), 1000.0, blue},
-                {"wave_left", t, probes.column("wave_left"), 1000.0, green}};
-    plot(canvas, c, scene_name + ": wave height", plots_dir + "/wave.png");
-    written.push_back(plots_dir + "/wave.png");
-  }
-  if (probes.has_values("p_right")) {
-    Chart c = base;
-    c.title = "right-wall pressure sensor p_right";
-    c.y_label = "Pa";
-    c.series = {{"p_right", t, probes.column("p_right"), 1.0, blue}};
-    plot(canvas, c, scene_name + ": wall pressure", plots_dir + "/pressure.png");
-    written.push_back(plots_dir + "/pressure.png");
-  }
-  if (probes.has_values("front_x")) {
-    Chart c = base;
-    c.title = "dam-break front position front_x";
-    c.y_label = "mm";
-    c.series = {{"front_x", t, probes.column("front_x"), 1000.0, blue}};
-    plot(canvas, c, scene_name + ": surge front", plots_dir + "/front.png");
-    written.push_back(plots_dir + "/front.png");
+  const std::vector<PlotSpec> specs = {
+      {"tip.png", "baffle tip", "baffle tip displacement", "mm", 1000.0, {{"tip_dx", orange}, {"tip_dy", blue}}},
+      {"wave.png", "wave height", "free-surface elevation at the walls", "mm", 1000.0,
+       {{"wave_right", blue}, {"wave_left", green}}},
+      {"pressure.png", "wall pressure", "right-wall pressure sensor p_right", "Pa", 1.0, {{"p_right", blue}}},
+      {"front.png", "surge front", "dam-break front position front_x", "mm", 1000.0, {{"front_x", blue}}},
+  };
+  for (const PlotSpec& spec : specs) {
+    Chart c;
+    c.x_min = *std::min_element(t->begin(), t->end());
+    c.x_max = std::max(*std::max_element(t->begin(), t->end()), c.x_min + 1e-9);
+    c.title = spec.title;
+    c.y_label = spec.unit;
+    for (const auto& [name, color] : spec.columns)
+      if (probes.has_values(name)) c.series.push_back({name, t, probes.column(name), spec.scale, color});
+    if (c.series.empty()) continue;  // e.g. no solid: no tip plot
+    canvas.begin(Color{1, 1, 1});
+    canvas.text(20 * s, 36 * s, scene_name + ": " + spec.heading, 26 * s, Color{0.08f, 0.08f, 0.08f});
+    draw_chart(canvas, c, {16 * s, 56 * s, width - 16 * s, height - 10 * s}, 20 * s);
+    const std::string path = plots_dir + "/" + spec.file;
+    write_png(path, canvas.finish());
+    written.push_back(path);
   }
   return written;
 }
