@@ -102,11 +102,24 @@ struct FrameRenderer::Impl {
     return {px + c * dx - sn * y, sn * dx + c * y};
   }
 
-  Point to_pixel(double x, double y, double roll_deg) const {
-    const Eigen::Vector2d p = set.frame == ViewFrame::Lab ? rotate(x, y, roll_deg) : Eigen::Vector2d(x, y);
+  // Tank frame -> pixels at one roll angle, as an affine map built once per frame.
+  struct Xform {
+    double xx, xy, yx, yy, tx, ty;
+    Point operator()(double x, double y) const {
+      return {static_cast<float>(xx * x + xy * y + tx), static_cast<float>(yx * x + yy * y + ty)};
+    }
+  };
+  Xform xform(double roll_deg) const {
+    const auto lab = [&](double x, double y) {
+      return set.frame == ViewFrame::Lab ? rotate(x, y, roll_deg) : Eigen::Vector2d(x, y);
+    };
+    const Eigen::Vector2d o = lab(0, 0), ex = lab(1, 0) - o, ey = lab(0, 1) - o;
     const double cx = 0.5 * (view.x0 + view.x1), cy = 0.5 * (view.y0 + view.y1);
-    return {static_cast<float>(cx + (p.x() - wcx) * scale), static_cast<float>(cy - (p.y() - wcy) * scale)};
+    // screen y points down
+    return {scale * ex.x(), scale * ey.x(), -scale * ex.y(), -scale * ey.y(),
+            cx + (o.x() - wcx) * scale, cy - (o.y() - wcy) * scale};
   }
+  Point to_pixel(double x, double y, double roll_deg) const { return xform(roll_deg)(x, y); }
 
   Color particle_color(const ParticleState& st, Eigen::Index i) const {
     const Kind k = st.kind[static_cast<std::size_t>(i)];
@@ -122,6 +135,7 @@ struct FrameRenderer::Impl {
   void draw_particles(const Snapshot& snap) {
     const ParticleState& st = snap.state;
     const Eigen::Index n = st.size();
+    const Xform pixel = xform(snap.roll_deg);
     // walls under the fluid, the baffle over it, broken-bond markers over everything
     const auto radius = [&](Eigen::Index i) {
       return std::max(0.5f, static_cast<float>(0.5 * st.spacing[i] * scale));
@@ -132,20 +146,20 @@ struct FrameRenderer::Impl {
         // even where its stress colour matches the fluid's pressure colour
         for (Eigen::Index i = 0; i < n; ++i) {
           if (st.kind[static_cast<std::size_t>(i)] != Kind::Solid) continue;
-          const Point p = to_pixel(st.x(0, i), st.x(1, i), snap.roll_deg);
+          const Point p = pixel(st.x(0, i), st.x(1, i));
           canvas.disc(p.x, p.y, radius(i) + std::max(1.0f, 1.2f * s), pal.solid_outline);
         }
       }
       for (Eigen::Index i = 0; i < n; ++i) {
         if (st.kind[static_cast<std::size_t>(i)] != pass) continue;
-        const Point p = to_pixel(st.x(0, i), st.x(1, i), snap.roll_deg);
+        const Point p = pixel(st.x(0, i), st.x(1, i));
         canvas.disc(p.x, p.y, radius(i), particle_color(st, i));
       }
     }
     for (Eigen::Index i = 0; i < n; ++i) {
       if (st.broken.size() != n || st.broken[i] <= 0 || st.kind[static_cast<std::size_t>(i)] == Kind::Dummy)
         continue;
-      const Point p = to_pixel(st.x(0, i), st.x(1, i), snap.roll_deg);
+      const Point p = pixel(st.x(0, i), st.x(1, i));
       const float r = static_cast<float>(0.5 * st.spacing[i] * scale);
       canvas.ring(p.x, p.y, std::max(1.6f * r, 4.5f * s), std::max(1.6f, 0.45f * r), pal.broken);
     }
@@ -153,13 +167,13 @@ struct FrameRenderer::Impl {
 
   void draw_tank(double roll_deg) {
     const double W = set.tank_width, H = set.tank_height;
-    std::vector<Point> outline{to_pixel(0, 0, roll_deg), to_pixel(W, 0, roll_deg), to_pixel(W, H, roll_deg),
-                               to_pixel(0, H, roll_deg), to_pixel(0, 0, roll_deg)};
+    const Xform pixel = xform(roll_deg);
+    std::vector<Point> outline{pixel(0, 0), pixel(W, 0), pixel(W, H), pixel(0, H), pixel(0, 0)};
     canvas.polyline(outline, std::max(1.5f, 2.0f * s), pal.tank_outline);
     // the roll pivot: a wedge under the bottom mid-point, outside the walls so it hides nothing
     const double m = margin();
-    canvas.triangle(to_pixel(0.5 * W, -0.45 * m, roll_deg), to_pixel(0.5 * W - 0.4 * m, -m, roll_deg),
-                    to_pixel(0.5 * W + 0.4 * m, -m, roll_deg), pal.tank_outline);
+    canvas.triangle(pixel(0.5 * W, -0.45 * m), pixel(0.5 * W - 0.4 * m, -m), pixel(0.5 * W + 0.4 * m, -m),
+                    pal.tank_outline);
   }
 
   // Gravity as seen in the view: straight down in the lab, tilted by -roll in the tank frame.
