@@ -1,0 +1,183 @@
+// Elastic solid of particles (the baffle), standalone: total-Lagrangian SPH with corrected kernel
+// gradients, plane strain, explicit sub-stepping, bond breaking. SI units, tank frame, 2D (forces
+// and masses per metre of depth).
+//
+// Model (objective; replaces the paper's pairwise Eqs. 17-22, which are not rotation invariant):
+//   Reference positions X, volume V = dx*dy, mass m = rho*V. Bonds: pairs with |X_j - X_i| < re,
+//   re = re_factor * spacing, kernel W = Wendland C2 with support re (2D normalised).
+//   grad W_ij = dW/dr(|X_ij|) (X_i - X_j)/|X_ij|                (reference gradient, w.r.t. X_i)
+//   B_i = sum_j V (X_j - X_i) (grad W_ij)^T,  L_i = B_i^-T          (kernel-gradient correction)
+//   F_i = sum_j V (x_j - x_i) (L_i grad W_ij)^T                     (deformation gradient; exact for
+//                                                                     any affine motion)
+//   P_i = mu (F - F^-T) + lambda ln(J) F^-T, J = det F               (compressible neo-Hookean,
+//         plane strain: F_33 = 1; default)  or  P = F (lambda tr(E) I + 2 mu E), E = (F^T F - I)/2
+//         (St. Venant-Kirchhoff). Both reduce to the paper's Eqs. 13-14 (Hooke's law with Lame
+//         constants lambda, mu of Eqs. 15-16) for small strain, and give zero stress for F = R.
+//   f_i = sum_j V V (P_i L_i + P_j L_j) grad W_ij                    (= -dE/dx_i, E = sum V Psi(F))
+//   Hourglass (zero-energy mode) control, Ganzenmueller (2015) style, vector form with the
+//   bond-averaged F (zero for any quadratic field, so it does not stiffen bending):
+//   f_i += alpha E_young V V W_ij / |X_ij|^2 (x_ij - (F_i + F_j)/2 X_ij), x_ij = x_j - x_i.
+//   Momentum: rho dv/dt = f/V + rho a_ext (paper Eq. 12), symplectic Euler (paper Eqs. 23-24),
+//   sub-steps h <= cfl * spacing / c_p, c_p = sqrt((lambda + 2 mu)/rho) (P-wave speed).
+// Reference: Gray, Monaghan & Swift (2001) CMAME 190; Vignjevic et al. (2006) total-Lagrangian SPH;
+// Ganzenmueller (2015) CMAME 286, hourglass control; SPHinXsys (Zhang et al. 2021) solid dynamics.
+//
+// Clamp: each clamped side gets ceil(re_factor) + 1 layers of fixed ghost particles OUTSIDE the
+// rectangle (same lattice), which belong to this module only; the free length is the rectangle's.
+// Damage (paper Sec. 3.5): a bond breaks permanently when (|x_ij| - |X_ij|)/|X_ij| >= break_strain;
+// L_i is then recomputed from the remaining bonds. A particle whose remaining neighbourhood cannot
+// support a gradient (fewer than 3 bonds or a near-singular B_i) carries no stress of its own; it is
+// still held by its neighbours' stresses, and bonds between two such particles act as central
+// springs. A particle with no bonds left is free.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "scene.h"
+
+namespace slosh {
+
+enum class SolidMaterial { NeoHookean, StVenantKirchhoff };
+// Gradient operator G_ij in F_i = sum_j (x_j - x_i) G_ij^T:
+//   Linear: G_ij = V L_i grad W_ij (first-order consistent kernel-gradient correction);
+//   Quadratic: moving-least-squares fit of a quadratic polynomial, exact for quadratic fields, which
+//   removes the one-sided-stencil bias of the strain at free surfaces (bending of thin plates);
+//   falls back to Linear where the neighbourhood cannot support the quadratic fit.
+enum class SolidGradient { Linear, Quadratic };
+
+struct SolidOptions {
+  double re_factor = 2.1;   // kernel support radius / solid spacing
+  double cfl = 0.3;         // sub-step = cfl * min(dx, dy) / c_p
+  double hourglass = 0.05;  // alpha, dimensionless hourglass-control coefficient (0 = off)
+  double damping = 0.0;     // 1/s, mass-proportional velocity damping (statics / tests; 0 = none)
+  SolidMaterial material = SolidMaterial::NeoHookean;
+  SolidGradient gradient = SolidGradient::Quadratic;
+  // Clamp ghosts: Antisymmetric (default): each ghost takes the displacement of the free particle
+  // mirrored across the clamped side with the opposite sign, u_g = -u_m (odd continuation, so
+  // u = 0 exactly on the clamped side and the rows next to it see a smooth field); ghosts carry
+  // no stress and their forces (chain rule) go to their mirrors, so the scheme stays conservative.
+  // Fixed: ghosts fixed at their rest positions, carrying their own stress (softer clamp,
+  // O(spacing) longer effective length).
+  enum class ClampModel { Antisymmetric, Fixed } clamp_model = ClampModel::Antisymmetric;
+  // Lattice pitch W / sqrt(n^2 - 1) instead of W / n across each side (n particles), so that the
+  // particles' second moment of area equals the section's (bending stiffness exact for a linear
+  // strain profile); mass and volume stay exact. Off: particles at the cell centres.
+  bool bending_lattice = true;
+};
+
+class ElasticSolid {
+ public:
+  // spacing: target solid particle spacing (m), e.g. SolidDesc::spacing_ratio * l0. The lattice
+  // uses nx = round(width/spacing), ny = round(height/spacing) particles at cell centres, so
+  // dx = width/nx, dy = height/ny (close to spacing). Throws std::invalid_argument for bad material
+  // constants or a rectangle with fewer than 2 particles across either side.
+  ElasticSolid(const SolidDesc& desc, double spacing, const SolidOptions& options = {});
+
+  // free particles (the ones exported to the fluid); columns of x(), v(), x0() in lattice order
+  // i = iy * nx + ix.
+  Eigen::Index size() const { return n_; }
+  Eigen::Index clamp_size() const { return x_.cols() - n_; }  // fixed ghost particles
+  Eigen::Ref<const Eigen::Matrix2Xd> x() const { return x_.leftCols(n_); }   // m
+  Eigen::Ref<const Eigen::Matrix2Xd> v() const { return v_.leftCols(n_); }   // m/s
+  Eigen::Ref<const Eigen::Matrix2Xd> x0() const { return X_.leftCols(n_); }  // m, reference
+  Eigen::Ref<const Eigen::Matrix2Xd> clamp_x() const { return x_.rightCols(clamp_size()); }
+  void set_positions(const Eigen::Matrix2Xd& x);   // 2 x size(), free particles only
+  void set_velocities(const Eigen::Matrix2Xd& v);  // 2 x size()
+  // x <- R x + t, v <- R v for free and clamp particles; the reference X stays (objectivity test).
+  void transform_rigidly(const Eigen::Matrix2d& R, const Eigen::Vector2d& t);
+
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  double dx() const { return dx_; }                // m
+  double dy() const { return dy_; }                // m
+  double spacing() const { return spacing_; }      // m, sqrt(dx dy)
+  double particle_volume() const { return vol_; }  // m^2 (per metre of depth)
+  double particle_mass() const { return mass_; }   // kg per metre of depth
+  double lame_lambda() const { return lambda_; }   // Pa, Eq. 15
+  double lame_mu() const { return mu_; }           // Pa, Eq. 16
+  double wave_speed() const;                       // m/s, sqrt((lambda + 2 mu)/rho)
+  double stable_dt() const;                        // s, cfl * min(dx, dy) / wave_speed()
+  const SolidOptions& options() const { return opt_; }
+  void set_damping(double per_second) { opt_.damping = per_second; }
+
+  // elastic + hourglass acceleration (m/s^2) of the free particles at the current positions;
+  // acc is resized to 2 x size().
+  void elastic_acceleration(Eigen::Matrix2Xd& acc) const;
+
+  // Advances by dt (s) in n = ceil(dt / stable_dt()) equal sub-steps of symplectic Euler under the
+  // external acceleration a_ext (2 x size(), m/s^2, held constant; 0 columns = none). Bonds are
+  // checked after every sub-step when break_strain is set. If v_avg is given it receives the
+  // time-averaged velocity over dt, (x(t + dt) - x(t)) / dt, 2 x size(). Returns n.
+  int advance(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matrix2Xd* v_avg = nullptr);
+
+  // Breaks every bond whose strain >= break_strain (no-op if unset); returns how many broke now.
+  int update_bonds();
+  double max_bond_strain() const;  // over the intact bonds, at the current positions
+  int broken_bonds() const { return broken_total_; }
+  const Eigen::VectorXi& broken_per_particle() const { return broken_free_; }  // size()
+  long intact_bonds() const;  // pairs
+
+  // plane-strain Cauchy stress (Pa) of free particle i, 3x3 with sigma_zz; zero for a particle
+  // that carries no stress (see above).
+  Eigen::Matrix3d cauchy_stress(Eigen::Index i) const;
+  Eigen::Matrix2d deformation_gradient(Eigen::Index i) const;
+  Eigen::VectorXd von_mises() const;  // Pa, size()
+
+  // Free end: the middle of the side opposite the first clamped side (the top if none).
+  // Rest: that point of the undeformed rectangle. Current: extrapolated from the nearest outer-row
+  // particle(s) with their deformation gradient, x_k + F_k (X_tip - X_k), linearly weighted.
+  Eigen::Vector2d tip_rest_position() const { return tip_X_; }
+  Eigen::Vector2d tip_position() const;
+
+  double kinetic_energy() const;  // J per metre of depth, free particles
+
+ private:
+  void build_bonds();
+  void update_correction();  // L_i, weak flags, gradient weights G_ij
+  void build_mirror();
+  void compute_stress(const Eigen::Matrix2Xd& x) const;  // F_, PL_ for all particles
+  void accumulate_forces(const Eigen::Matrix2Xd& x, Eigen::Matrix2Xd& acc) const;
+  Eigen::Matrix2d compute_F(Eigen::Index i) const;
+  Eigen::Matrix2d stress_P(const Eigen::Matrix2d& F) const;
+
+  SolidDesc desc_;
+  SolidOptions opt_;
+  int nx_ = 0, ny_ = 0;
+  Eigen::Index n_ = 0;  // free particles; ghosts follow in x_, v_, X_
+  double dx_ = 0, dy_ = 0, spacing_ = 0, vol_ = 0, mass_ = 0, re_ = 0;
+  double lambda_ = 0, mu_ = 0;
+
+  Eigen::Matrix2Xd X_, x_, v_;  // all particles (free first, then ghosts)
+
+  // bonds, CSR over all particles (both directions stored)
+  std::vector<int> row_;     // size N+1
+  std::vector<int> col_;     // neighbour index
+  std::vector<double> gw_;   // reference kernel gradient, 2 per bond
+  std::vector<double> gc_;   // gradient weights G_ij (1/m, includes V), 2 per bond
+  std::vector<int> mir_;     // index of the bond (j, i) in row j
+  std::vector<double> w_;    // kernel value at |X_ij|
+  std::vector<double> r0_;   // |X_ij|
+  std::vector<char> weak_;   // per particle: carries no stress
+  std::vector<int> ghost_mirror_;     // per ghost (index - size()): mirrored free particle
+  std::vector<double> ghost_sign_;    // -1 across one clamped side, +1 in a doubly clamped corner
+  Eigen::Matrix2d clamp_R_ = Eigen::Matrix2d::Identity();  // rigid placement of the clamp
+  Eigen::Vector2d clamp_t_ = Eigen::Vector2d::Zero();
+  void update_ghosts();
+  std::vector<Eigen::Matrix2d> L_;
+  std::vector<int> broken_all_;  // per particle (all)
+  Eigen::VectorXi broken_free_;
+  int broken_total_ = 0;
+
+  // workspace (no allocation per sub-step)
+  mutable std::vector<Eigen::Matrix2d> F_, P_;
+  Eigen::Matrix2Xd acc_, xstart_;
+  std::vector<char> flag_;
+
+  // tip
+  Eigen::Vector2d tip_X_{0, 0};
+  int tip_idx_[2] = {0, 0};
+  double tip_w_[2] = {1, 0};
+};
+
+}  // namespace slosh

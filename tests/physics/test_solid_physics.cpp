@@ -1,0 +1,171 @@
+// Physics of the elastic solid alone (VALIDATION.md 4, 5, 7): short dynamic runs against beam
+// theory. Each test prints its measured value next to the analytic reference.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "elastic_solid.h"
+
+namespace slosh {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// the baffle of DESIGN.md / VALIDATION.md: 4 mm x 57.4 mm, clamped at the bottom
+SolidDesc baffle(double E) {
+  SolidDesc d;
+  d.rect.min = {0.3025, 0.0};
+  d.rect.max = {0.3065, 0.0574};
+  d.density = 1100;
+  d.youngs_modulus = E;
+  d.poisson_ratio = 0.49;
+  d.clamp = {Side::Bottom};
+  return d;
+}
+
+// first cantilever mode shape, s from the clamp, kL = 1.8751
+double mode_shape(double s, double L) {
+  const double kL = 1.875104068711961, k = kL / L;
+  const double sig = (std::cosh(kL) + std::cos(kL)) / (std::sinh(kL) + std::sin(kL));
+  return std::cosh(k * s) - std::cos(k * s) - sig * (std::sinh(k * s) - std::sin(k * s));
+}
+
+// the beam's first-mode frequency, plane strain (E' = E / (1 - nu^2))
+double beam_f1(double E, double nu, double rho, double L, double t) {
+  const double Ep = E / (1 - nu * nu);
+  return 1.875104068711961 * 1.875104068711961 / (2 * kPi * L * L) * std::sqrt(Ep * t * t / (12 * rho));
+}
+
+// period from the zero crossings of a sampled signal (linear interpolation between samples)
+double period_from_crossings(const std::vector<double>& t, const std::vector<double>& y, int* count) {
+  std::vector<double> tc;
+  for (std::size_t k = 1; k < y.size(); ++k)
+    if ((y[k - 1] < 0) != (y[k] < 0) && y[k - 1] != y[k])
+      tc.push_back(t[k - 1] + (t[k] - t[k - 1]) * y[k - 1] / (y[k - 1] - y[k]));
+  *count = static_cast<int>(tc.size());
+  if (tc.size() < 2) return 0;
+  return 2 * (tc.back() - tc.front()) / static_cast<double>(tc.size() - 1);
+}
+
+// Gives the free particles a transverse velocity in the first mode shape (axis: 0 = x transverse,
+// clamp at s = 0 along the other axis), runs `cycles` periods of the reference and returns the
+// measured frequency from the tip displacement's zero crossings.
+double measure_frequency(ElasticSolid& solid, int transverse, double clamp_coord, double L,
+                         double v_tip, double f_ref, double cycles, double* amplitude) {
+  const int axial = 1 - transverse;
+  Eigen::Matrix2Xd v = Eigen::Matrix2Xd::Zero(2, solid.size());
+  for (Eigen::Index i = 0; i < solid.size(); ++i) {
+    const double s = std::abs(solid.x0()(axial, i) - clamp_coord);
+    v(transverse, i) = v_tip * mode_shape(s, L) / mode_shape(L, L);
+  }
+  solid.set_velocities(v);
+  const Eigen::Vector2d tip0 = solid.tip_rest_position();
+  const double dt_out = 1.0 / (f_ref * 200);
+  const int n_out = static_cast<int>(cycles * 200);
+  std::vector<double> ts{0}, ys{0};
+  double amp = 0;
+  const Eigen::Matrix2Xd none;
+  for (int k = 1; k <= n_out; ++k) {
+    solid.advance(dt_out, none);
+    const double y = solid.tip_position()(transverse) - tip0(transverse);
+    ts.push_back(k * dt_out);
+    ys.push_back(y);
+    amp = std::max(amp, std::abs(y));
+  }
+  int count = 0;
+  const double T = period_from_crossings(ts, ys, &count);
+  EXPECT_GE(count, 3);
+  if (amplitude) *amplitude = amp;
+  return T > 0 ? 1 / T : 0;
+}
+
+struct VibrationCase {
+  double E, ratio, f_ref;
+};
+
+class BaffleVibration : public ::testing::TestWithParam<VibrationCase> {};
+
+// VALIDATION 4: free vibration of the dry baffle, first bending mode, within 5 %.
+TEST_P(BaffleVibration, FirstModeFrequencyMatchesPlaneStrainBeam) {
+  const VibrationCase c = GetParam();
+  const SolidDesc d = baffle(c.E);
+  const double L = d.rect.max.y() - d.rect.min.y(), t = d.rect.max.x() - d.rect.min.x();
+  const double f_beam = beam_f1(c.E, d.poisson_ratio, d.density, L, t);
+  EXPECT_NEAR(f_beam, c.f_ref, 0.01);  // the VALIDATION.md number is the beam formula's
+  ElasticSolid solid(d, c.ratio * 0.004);
+  double amp = 0;
+  const double f = measure_frequency(solid, 0, d.rect.min.y(), L, 0.05, f_beam, 2.2, &amp);
+  std::printf("[baffle] E = %.1e Pa, spacing %.2f mm (%d across): f1 = %.3f Hz, reference %.3f Hz "
+              "(%+.2f %%), tip amplitude %.2f mm\n",
+              c.E, solid.spacing() * 1e3, solid.nx(), f, f_beam, 100 * (f / f_beam - 1), amp * 1e3);
+  EXPECT_NEAR(f, f_beam, 0.05 * f_beam);
+}
+
+INSTANTIATE_TEST_SUITE_P(Resolutions, BaffleVibration,
+                         ::testing::Values(VibrationCase{4.0e6, 0.25, 13.57},
+                                           VibrationCase{6.0e6, 0.25, 16.62}));
+
+// VALIDATION 5: static deflection under a uniform pressure difference, 4.83 mm per 100 Pa.
+// The load dp on the left face is applied as the equivalent uniform body acceleration
+// dp / (rho t) (same resultant and same distribution along the beam); mass-proportional damping
+// near critical for the first mode brings the baffle to rest.
+TEST(SolidStatics, BaffleDeflectionUnderUniformPressure) {
+  const SolidDesc d = baffle(4.0e6);
+  const double L = d.rect.max.y() - d.rect.min.y(), t = d.rect.max.x() - d.rect.min.x();
+  const double nu = d.poisson_ratio;
+  const double dp = 10.0;  // Pa: small load (linear regime)
+  const double D = d.youngs_modulus * t * t * t / (12 * (1 - nu * nu));
+  const double delta_ref = dp * std::pow(L, 4) / (8 * D);
+  EXPECT_NEAR(delta_ref / dp * 100, 4.83e-3, 0.01e-3);
+  ElasticSolid solid(d, 0.25 * 0.004);
+  const double omega1 = 2 * kPi * beam_f1(d.youngs_modulus, nu, d.density, L, t);
+  solid.set_damping(1.4 * omega1);  // zeta ~ 0.7 for mode 1
+  Eigen::Matrix2Xd a = Eigen::Matrix2Xd::Zero(2, solid.size());
+  a.row(0).setConstant(dp / (d.density * t));
+  const Eigen::Vector2d tip0 = solid.tip_rest_position();
+  double prev = 0, delta = 0;
+  for (int k = 0; k < 40; ++k) {
+    solid.advance(0.01, a);
+    prev = delta;
+    delta = solid.tip_position().x() - tip0.x();
+  }
+  std::printf("[statics] spacing %.2f mm: tip deflection %.4f mm for %.0f Pa, reference %.4f mm "
+              "(%+.2f %%), last change %.1e mm\n",
+              solid.spacing() * 1e3, delta * 1e3, dp, delta_ref * 1e3,
+              100 * (delta / delta_ref - 1), (delta - prev) * 1e3);
+  EXPECT_LT(std::abs(delta - prev), 1e-3 * delta_ref);  // at rest
+  EXPECT_NEAR(delta, delta_ref, 0.05 * delta_ref);
+}
+
+// VALIDATION 7: oscillating plate of Gray, Monaghan & Swift (2001), period 0.2541 s within 3 %.
+TEST(SolidDynamics, GrayMonaghanSwiftOscillatingPlate) {
+  SolidDesc d;
+  const double L = 0.2, H = 0.02;
+  d.rect.min = {0.0, -H / 2};
+  d.rect.max = {L, H / 2};
+  d.density = 1000;
+  d.youngs_modulus = 2.0e6;
+  d.poisson_ratio = 0.3975;
+  d.clamp = {Side::Left};
+  const double nu = d.poisson_ratio, E = d.youngs_modulus;
+  const double k = 1.875104068711961 / L;
+  const double omega = std::sqrt(E * H * H * std::pow(k, 4) / (12 * d.density * (1 - nu * nu)));
+  const double T_ref = 2 * kPi / omega;
+  EXPECT_NEAR(T_ref, 0.2541, 0.0005);
+  const double c0 = std::sqrt(E / (3 * (1 - 2 * nu)) / d.density);
+  const double Vf = 0.001;
+  ElasticSolid solid(d, H / 10);
+  double amp = 0;
+  const double f = measure_frequency(solid, 1, d.rect.min.x(), L, Vf * c0, 1 / T_ref, 1.6, &amp);
+  const double T = 1 / f;
+  std::printf("[plate] spacing %.2f mm: period %.4f s, reference %.4f s (%+.2f %%); tip amplitude "
+              "%.3f mm, reference %.3f mm\n",
+              solid.spacing() * 1e3, T, T_ref, 100 * (T / T_ref - 1), amp * 1e3,
+              Vf * c0 / omega * 1e3);
+  EXPECT_NEAR(T, T_ref, 0.03 * T_ref);
+}
+
+}  // namespace
+}  // namespace slosh
