@@ -45,6 +45,7 @@ struct Simulation::Impl {
   Eigen::Matrix2Xd x_old, v_star, scratch;
   double t = 0, dt = 0;
   long steps = 0;
+  long crossings = 0;
   StageTimings timings;
 
   explicit Impl(const SceneDesc& scene) : sc(scene) {
@@ -139,15 +140,17 @@ struct Simulation::Impl {
   }
 
   // last line of defence behind walls and collisions: reflect off the tank's inner faces
-  void keep_inside(Eigen::Matrix2Xd& x, Eigen::Matrix2Xd& v) const {
+  void keep_inside(Eigen::Matrix2Xd& x, Eigen::Matrix2Xd& v) {
     for (Eigen::Index i = 0; i < s.size(); ++i) {
       if (!movable[i]) continue;
       for (int d = 0; d < 2; ++d) {
         const double hi = d == 0 ? layout.width : layout.height;
         if (x(d, i) < 0) {
+          ++crossings;
           x(d, i) = 0.05 * sc.l0;
           v(d, i) = std::abs(v(d, i)) * sc.collision_restitution;
         } else if (x(d, i) > hi) {
+          ++crossings;
           x(d, i) = hi - 0.05 * sc.l0;
           v(d, i) = -std::abs(v(d, i)) * sc.collision_restitution;
         }
@@ -208,6 +211,7 @@ const ParticleState& Simulation::state() const { return impl_->s; }
 const SceneDesc& Simulation::scene() const { return impl_->sc; }
 const StageTimings& Simulation::timings() const { return impl_->timings; }
 double Simulation::n0() const { return impl_->kc.n0; }
+long Simulation::wall_crossings() const { return impl_->crossings; }
 double Simulation::lambda() const { return impl_->kc.lambda; }
 
 ParticleCounts Simulation::counts() const {

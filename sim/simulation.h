@@ -50,6 +50,8 @@ class Simulation {
   // (finer) spacing with stress and broken bonds. Write this, not state(), to snapshots.
   Snapshot snapshot() const;
   double n0() const;
+  // Fluid particles that reached a tank wall's inner face and were put back (should stay 0).
+  long wall_crossings() const;
   double lambda() const;
 
  private:

@@ -1,0 +1,240 @@
+// Unit tests of the fluid modules: kernel constants, neighbour lists, MPS operators, PPE matrix,
+// the two pressure solvers, tank motion.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "kernel.h"
+#include "mps_operators.h"
+#include "neighbour_grid.h"
+#include "particle_setup.h"
+#include "pressure_poisson.h"
+#include "pressure_solver.h"
+#include "tank_motion.h"
+
+namespace slosh {
+namespace {
+
+constexpr double kL0 = 0.004;
+
+TEST(Kernel, WeightAndCutoff) {
+  EXPECT_DOUBLE_EQ(kernel_weight(0.5, 1.0), 1.0);
+  EXPECT_DOUBLE_EQ(kernel_weight(1.0, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(kernel_weight(1.5, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(kernel_weight(0.0, 1.0), 0.0);
+}
+
+TEST(Kernel, ReferenceConstantsMatchHandSums) {
+  // re = 2.1 l0 reaches 4 sites at l0, 4 at sqrt(2) l0 and 4 at 2 l0
+  const double w1 = 2.1 - 1, w2 = 2.1 / std::sqrt(2.0) - 1, w3 = 2.1 / 2 - 1;
+  const double n0 = 4 * (w1 + w2 + w3);
+  const double lambda = 4 * (w1 * 1 + w2 * 2 + w3 * 4) * kL0 * kL0 / n0;
+  const KernelConstants k = reference_constants(kL0, 2.1 * kL0);
+  EXPECT_NEAR(k.n0, n0, 1e-12);
+  EXPECT_NEAR(k.lambda, lambda, 1e-18);
+  EXPECT_NEAR(k.n0, 6.5397, 1e-4);
+}
+
+// particles on a (2m+1)^2 lattice around the origin; the centre one is index `centre`
+struct Lattice {
+  Eigen::Matrix2Xd x;
+  std::vector<Kind> kind;
+  int centre = 0;
+};
+Lattice make_lattice(int m) {
+  Lattice l;
+  const int side = 2 * m + 1;
+  l.x.resize(2, side * side);
+  int k = 0;
+  for (int j = -m; j <= m; ++j)
+    for (int i = -m; i <= m; ++i) {
+      if (i == 0 && j == 0) l.centre = k;
+      l.x.col(k++) = Eigen::Vector2d(i * kL0, j * kL0);
+    }
+  l.kind.assign(static_cast<std::size_t>(side * side), Kind::Fluid);
+  return l;
+}
+
+NeighbourList list_for(const Eigen::Matrix2Xd& x, double re, double re_lap) {
+  NeighbourList nl;
+  nl.set_box(Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.1, 0.1), re, re_lap);
+  nl.build(x);
+  return nl;
+}
+
+TEST(NeighbourList, MatchesBruteForce) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  Eigen::Matrix2Xd x(2, 600);
+  for (int i = 0; i < 600; ++i) x.col(i) = Eigen::Vector2d(u(rng), u(rng));
+  const double re = 2.1 * kL0, re_lap = 3.1 * kL0;
+  const NeighbourList nl = list_for(x, re, re_lap);
+  for (int i = 0; i < 600; ++i) {
+    std::set<int> expected, got;
+    for (int j = 0; j < 600; ++j)
+      if (j != i && (x.col(j) - x.col(i)).norm() < re_lap) expected.insert(j);
+    for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
+      got.insert(nb->j);
+      const double r = (x.col(nb->j) - x.col(i)).norm();
+      EXPECT_NEAR(nb->w, kernel_weight(r, re), 1e-12);
+      EXPECT_NEAR(nb->w_lap, kernel_weight(r, re_lap), 1e-12);
+    }
+    ASSERT_EQ(got, expected) << "particle " << i;
+  }
+}
+
+TEST(NeighbourList, ParticleOutsideTheBoxIsAnError) {
+  Eigen::Matrix2Xd x(2, 1);
+  x.col(0) = Eigen::Vector2d(0.5, 0);
+  NeighbourList nl;
+  nl.set_box(Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.1, 0.1), 0.01, 0.01);
+  EXPECT_THROW(nl.build(x), std::runtime_error);
+}
+
+TEST(Operators, NumberDensityOfTheLatticeIsN0) {
+  const Lattice l = make_lattice(4);
+  const NeighbourList nl = list_for(l.x, 2.1 * kL0, 3.1 * kL0);
+  Eigen::VectorXd n(l.x.cols());
+  number_density(nl, n);
+  EXPECT_NEAR(n[l.centre], reference_constants(kL0, 2.1 * kL0).n0, 1e-12);
+}
+
+TEST(Operators, LaplacianOfQuadraticIsExactOnTheLattice) {
+  const Lattice l = make_lattice(4);
+  const NeighbourList nl = list_for(l.x, 2.1 * kL0, 3.1 * kL0);
+  const KernelConstants k = reference_constants(kL0, 3.1 * kL0);
+  Eigen::Matrix2Xd v(2, l.x.cols());
+  for (Eigen::Index i = 0; i < l.x.cols(); ++i) {
+    const double x = l.x(0, i), y = l.x(1, i);
+    v.col(i) = Eigen::Vector2d(x * x + y * y + 3 * x, 2 * x * x - y);  // Laplacians 4 and 4
+  }
+  const Eigen::Vector2d lap = laplacian(nl, l.kind, v, l.centre, k.lambda, k.n0);
+  EXPECT_NEAR(lap.x(), 4.0, 1e-9);
+  EXPECT_NEAR(lap.y(), 4.0, 1e-9);
+}
+
+TEST(Operators, GradientAndDivergenceOfLinearFieldsAreExact) {
+  const Lattice l = make_lattice(4);
+  const NeighbourList nl = list_for(l.x, 2.1 * kL0, 3.1 * kL0);
+  const double n0 = reference_constants(kL0, 2.1 * kL0).n0;
+  Eigen::VectorXd p(l.x.cols());
+  Eigen::Matrix2Xd v(2, l.x.cols());
+  for (Eigen::Index i = 0; i < l.x.cols(); ++i) {
+    p[i] = 1000 + 250 * l.x(0, i) - 9000 * l.x(1, i);
+    v.col(i) = Eigen::Vector2d(2 * l.x(0, i) + l.x(1, i), 5 * l.x(1, i));  // div = 7
+  }
+  const Eigen::Vector2d g = pressure_gradient(nl, l.kind, p, l.centre, n0);
+  EXPECT_NEAR(g.x(), 250, 1e-6);
+  EXPECT_NEAR(g.y(), -9000, 1e-6);
+  EXPECT_NEAR(divergence(nl, l.kind, v, l.centre, n0), 7.0, 1e-9);
+}
+
+TEST(Operators, DummiesCountInDensityButNotInTheGradient) {
+  Lattice l = make_lattice(3);
+  for (Eigen::Index i = 0; i < l.x.cols(); ++i)
+    if (l.x(1, i) < -0.5 * kL0) l.kind[i] = Kind::Dummy;
+  const NeighbourList nl = list_for(l.x, 2.1 * kL0, 3.1 * kL0);
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(l.x.cols());
+  for (Eigen::Index i = 0; i < l.x.cols(); ++i)
+    if (l.kind[i] == Kind::Dummy) p[i] = 1e6;
+  EXPECT_EQ(pressure_gradient(nl, l.kind, p, l.centre, 6.5).norm(), 0.0);
+}
+
+SceneDesc small_tank() {
+  SceneDesc sc;
+  sc.tank_width = 0.08;
+  sc.tank_height = 0.08;
+  sc.fluid_blocks.push_back({{0, 0}, {0.08, 0.04}});
+  return sc;
+}
+
+PpeSystem assembled_system(const SceneDesc& sc, ParticleState& s) {
+  TankLayout layout;
+  s = build_particles(sc, layout);
+  // compress the fluid a little, so the source term is not zero
+  for (Eigen::Index i = 0; i < s.size(); ++i)
+    if (s.kind[i] == Kind::Fluid) s.x(1, i) *= 0.99;
+  const KernelConstants k = reference_constants(sc.l0, 2.1 * sc.l0);
+  const KernelConstants kl = reference_constants(sc.l0, 3.1 * sc.l0);
+  NeighbourList nl;
+  nl.set_box(Eigen::Vector2d(-0.02, -0.02), Eigen::Vector2d(0.1, 0.1), k.re, kl.re);
+  nl.build(s.x);
+  number_density(nl, s.n);
+  PpeSettings set;
+  set.density = 917;
+  set.n0 = k.n0;
+  set.n0_lap = kl.n0;
+  set.lambda = kl.lambda;
+  PpeSystem sys;
+  assemble_ppe(nl, s, s.v, set, sys);
+  return sys;
+}
+
+TEST(PressurePoisson, MatrixIsSymmetricWithPositiveDiagonal) {
+  ParticleState s;
+  const PpeSystem sys = assembled_system(small_tank(), s);
+  ASSERT_GT(sys.A.rows(), 100);
+  const Eigen::SparseMatrix<double> diff = sys.A - Eigen::SparseMatrix<double>(sys.A.transpose());
+  EXPECT_EQ(diff.norm(), 0.0);
+  for (int r = 0; r < sys.A.rows(); ++r) EXPECT_GT(sys.A.coeff(r, r), 0.0);
+  // the surface row is Dirichlet: the top fluid row has no unknown
+  int surface_fluid = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i)
+    if (s.kind[i] == Kind::Fluid && sys.surface[i]) ++surface_fluid;
+  EXPECT_GE(surface_fluid, 20);
+}
+
+TEST(PressurePoisson, CholmodAndCgGiveTheSamePressure) {
+  ParticleState s;
+  PpeSystem sys = assembled_system(small_tank(), s);
+  Eigen::VectorXd p_chol = Eigen::VectorXd::Zero(s.size()), p_cg = p_chol;
+  auto chol = make_pressure_solver(PressureSolverKind::Cholmod, 1e-10);
+  auto cg = make_pressure_solver(PressureSolverKind::Cg, 1e-12);
+  solve_ppe(sys, *chol, p_chol);
+  solve_ppe(sys, *cg, p_cg);
+  ASSERT_GT(p_chol.maxCoeff(), 0.0);
+  EXPECT_LT((p_chol - p_cg).norm() / p_chol.norm(), 1e-8);
+  EXPECT_GT(cg->last_iterations(), 1);
+}
+
+TEST(TankMotion, RollLawAndForces) {
+  const TankMotion m(true, 4.0, 1.4, 9.81, Eigen::Vector2d(0.3, 0));
+  const double t = 0.35;  // quarter period: theta = theta_max, thetadot = 0
+  EXPECT_NEAR(m.theta(t), 4.0 * M_PI / 180, 1e-12);
+  EXPECT_NEAR(m.theta_dot(t), 0.0, 1e-12);
+  const double a = m.theta_ddot(t);
+  EXPECT_NEAR(a, -4.0 * M_PI / 180 * std::pow(2 * M_PI / 1.4, 2), 1e-9);
+  // at the pivot only gravity, rotated into the tank frame
+  const Eigen::Vector2d g = m.acceleration(t, Eigen::Vector2d(0.3, 0), Eigen::Vector2d::Zero());
+  EXPECT_NEAR(g.x(), -9.81 * std::sin(m.theta(t)), 1e-12);
+  EXPECT_NEAR(g.y(), -9.81 * std::cos(m.theta(t)), 1e-12);
+  // Euler term at the right wall: -thetaddot * x in y
+  const Eigen::Vector2d r = m.acceleration(t, Eigen::Vector2d(0.6, 0), Eigen::Vector2d::Zero());
+  EXPECT_NEAR(r.y() - g.y(), -a * 0.3, 1e-12);
+  const TankMotion still;
+  EXPECT_EQ(still.theta(1.0), 0.0);
+}
+
+TEST(ParticleSetup, WallsDummiesAndImpossibleGeometry) {
+  SceneDesc sc = small_tank();
+  TankLayout layout;
+  const ParticleState s = build_particles(sc, layout);
+  int fluid = 0, wall = 0, dummy = 0;
+  for (auto k : s.kind) {
+    fluid += k == Kind::Fluid;
+    wall += k == Kind::Wall;
+    dummy += k == Kind::Dummy;
+  }
+  EXPECT_EQ(fluid, 20 * 10);
+  EXPECT_EQ(wall, 4 * 20 + 4);  // one layer around a 20 x 20 interior
+  EXPECT_EQ(dummy, 4 * 22 + 4 + 4 * 24 + 4);
+  EXPECT_NEAR(layout.still_level, 0.04, 1e-12);
+  sc.fluid_blocks[0].max = Eigen::Vector2d(0.09, 0.04);
+  EXPECT_THROW(build_particles(sc, layout), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace slosh
