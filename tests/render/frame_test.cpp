@@ -171,3 +171,42 @@ TEST(Frame, SameSettingsGiveIdenticalFrames) {
 
 }  // namespace
 }  // namespace slosh::render
+
+namespace slosh::render {
+namespace {
+
+// Mean x of the cursor's red pixels in the bottom quarter (the probe strip); NaN when none.
+double cursor_x(const Image& img) {
+  double sum = 0;
+  int count = 0;
+  for (int y = img.height * 3 / 4; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const std::uint8_t* p = img.pixel(x, y);
+      if (p[0] > 200 && p[1] < 40 && p[2] < 40) sum += x, ++count;
+    }
+  return count > 20 ? sum / count : std::nan("");
+}
+
+TEST(Frame, ProbeStripCursorFollowsTheFrameTime) {
+  RenderSettings s = small_settings(ViewFrame::Lab, Field::Pressure);
+  s.probe_strip = true;
+  s.tank_height = 0.06;
+  FrameRenderer r(s);
+  ProbeTable probes;
+  probes.names = {"t", "tip_dx", "wave_right"};
+  probes.columns.resize(3);
+  for (int i = 0; i <= 100; ++i) {
+    probes.columns[0].push_back(0.01 * i);
+    probes.columns[1].push_back(0.001 * std::sin(0.1 * i));
+    probes.columns[2].push_back(0.002 * std::cos(0.1 * i));
+  }
+  const double early = cursor_x(r.render(slosh::testing::tiny_snapshot(0.2, 0), &probes));
+  const double late = cursor_x(r.render(slosh::testing::tiny_snapshot(0.8, 0), &probes));
+  ASSERT_FALSE(std::isnan(early));
+  ASSERT_FALSE(std::isnan(late));
+  EXPECT_GT(late, early + 0.2 * s.width / 2);  // two charts side by side: each cursor moves
+  EXPECT_TRUE(std::isnan(cursor_x(r.render(slosh::testing::tiny_snapshot(0.2, 0), nullptr))));
+}
+
+}  // namespace
+}  // namespace slosh::render

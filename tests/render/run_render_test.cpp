@@ -163,3 +163,22 @@ TEST(ProbeTable, ReadsColumnsWithEmptyCells) {
 
 }  // namespace
 }  // namespace slosh::render
+
+namespace slosh::render {
+namespace {
+
+TEST(ProbePlots, OnePngPerProbeWithValues) {
+  const slosh::testing::ScopedDir tmp("plots");
+  ProbeTable probes;
+  probes.names = {"t", "tip_dx", "wave_right", "p_right"};
+  const double nan = std::nan("");
+  probes.columns = {{0, 0.1, 0.2}, {nan, nan, nan}, {0, 0.01, 0.02}, {1000, 1010, 990}};
+  const std::vector<std::string> files = write_probe_plots(probes, tmp.path() + "/plots", "no solid", 600, 300);
+  ASSERT_EQ(files.size(), 2u);  // wave and pressure; no tip without a solid
+  EXPECT_TRUE(fs::exists(tmp.path() + "/plots/wave.png"));
+  EXPECT_TRUE(fs::exists(tmp.path() + "/plots/pressure.png"));
+  EXPECT_FALSE(fs::exists(tmp.path() + "/plots/tip.png"));
+}
+
+}  // namespace
+}  // namespace slosh::render
