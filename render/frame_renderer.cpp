@@ -235,7 +235,7 @@ struct FrameRenderer::Impl {
       color_bar({area.x0, area.y0, area.x1, mid - 6 * s}, "fluid pressure", ColorMap::Viridis,
                 set.pressure_range, pu.unit, pu.divisor);
       color_bar({area.x0, mid + 6 * s, area.x1, area.y1}, "baffle stress", ColorMap::Inferno,
-                set.stress_range, su.unit, su.divisor);
+                set.stress_range, (std::string(su.unit) + ", von Mises").c_str(), su.divisor);
     } else if (set.field == Field::Pressure) {
       const BarUnit pu = pascal_unit(set.pressure_range);
       color_bar(area, "fluid pressure", ColorMap::Viridis, set.pressure_range, pu.unit, pu.divisor);
