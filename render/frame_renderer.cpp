@@ -272,22 +272,26 @@ struct FrameRenderer::Impl {
       if (std::isfinite(v)) t0 = std::min(t0, v), t1 = std::max(t1, v);
     if (!(t1 > t0)) t1 = t0 + 1;
     const float fs = 17 * s;
-    const bool tip = probes.has_values("tip_dx");
     Chart wave;
     wave.title = "wave height at the right wall";
     wave.y_label = "mm";
     wave.x_min = t0, wave.x_max = t1, wave.cursor = snap.t;
     wave.series.push_back({"wave_right", t, probes.column("wave_right"), 1000.0, Color{0.05f, 0.35f, 0.65f}});
-    if (tip) {
-      Chart tc = wave;
-      tc.title = "baffle tip displacement tip_dx";
-      tc.series = {{"tip_dx", t, probes.column("tip_dx"), 1000.0, Color{0.75f, 0.25f, 0.05f}}};
-      const float mid = 0.5f * (strip.x0 + strip.x1);
-      draw_chart(canvas, tc, {strip.x0, strip.y0, mid - 10 * s, strip.y1}, fs);
-      draw_chart(canvas, wave, {mid + 10 * s, strip.y0, strip.x1, strip.y1}, fs);
+    // left panel: the baffle tip, or a dam break's front; without either the wave takes the strip
+    Chart left = wave;
+    if (probes.has_values("tip_dx")) {
+      left.title = "baffle tip displacement tip_dx";
+      left.series = {{"tip_dx", t, probes.column("tip_dx"), 1000.0, Color{0.75f, 0.25f, 0.05f}}};
+    } else if (probes.has_values("front_x")) {
+      left.title = "surge front position front_x";
+      left.series = {{"front_x", t, probes.column("front_x"), 1000.0, Color{0.75f, 0.25f, 0.05f}}};
     } else {
       draw_chart(canvas, wave, strip, fs);
+      return;
     }
+    const float mid = 0.5f * (strip.x0 + strip.x1);
+    draw_chart(canvas, left, {strip.x0, strip.y0, mid - 10 * s, strip.y1}, fs);
+    draw_chart(canvas, wave, {mid + 10 * s, strip.y0, strip.x1, strip.y1}, fs);
   }
 };
 
