@@ -139,6 +139,7 @@ struct RunRecord {
   StageTimings stages;
   double n0 = 0, lambda = 0;
   long snapshots = 0, probe_rows = 0;
+  long wall_crossings = 0;  // fluid particles put back inside the walls: should stay 0
   std::string render = "pending";
 
   json to_json() const {
@@ -162,6 +163,7 @@ struct RunRecord {
                       {"solid", counts.solid},
                       {"wall", counts.wall + counts.dummy},
                       {"dummy", counts.dummy}};
+    j["wall_crossings"] = wall_crossings;
     j["n0"] = n0;
     j["lambda"] = lambda;
     j["threads"] = threads;
@@ -243,6 +245,7 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     rec.steps = sim->steps();
     rec.simulated_s = sim->time();
     rec.stages = sim->timings();
+    rec.wall_crossings = sim->wall_crossings();
   };
 
   std::ofstream probes;
