@@ -165,11 +165,12 @@ struct FrameRenderer::Impl {
     }
   }
 
-  void draw_tank(double roll_deg) {
+  void draw_tank(double roll_deg, bool rolling) {
     const double W = set.tank_width, H = set.tank_height;
     const Xform pixel = xform(roll_deg);
     std::vector<Point> outline{pixel(0, 0), pixel(W, 0), pixel(W, H), pixel(0, H), pixel(0, 0)};
     canvas.polyline(outline, std::max(1.5f, 2.0f * s), pal.tank_outline);
+    if (!rolling) return;
     // the roll pivot: a wedge under the bottom mid-point, outside the walls so it hides nothing
     const double m = margin();
     canvas.triangle(pixel(0.5 * W, -0.45 * m), pixel(0.5 * W - 0.4 * m, -m), pixel(0.5 * W + 0.4 * m, -m),
@@ -302,7 +303,7 @@ const Image& FrameRenderer::render(const Snapshot& snap, const ProbeTable* probe
   Impl& m = *impl_;
   m.canvas.begin(m.pal.background);
   m.draw_particles(snap);
-  m.draw_tank(snap.roll_deg);
+  m.draw_tank(snap.roll_deg, m.set.max_roll_deg != 0 || snap.roll_deg != 0);  // no pivot for a still tank
   m.draw_gravity(snap.roll_deg);
   m.draw_header(snap);
   m.draw_panel(snap);
