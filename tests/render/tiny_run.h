@@ -16,8 +16,8 @@
 
 namespace slosh::testing {
 
-// A 0.1 x 0.06 m tank, 5 mm particles: a fluid layer, a bottom wall row, a small baffle with one
-// broken bond. frames snapshots at 0.1 s apart.
+// A 0.1 x 0.06 m tank, 5 mm particles: a fluid layer, a bottom wall row (and a dummy row under
+// it), a small baffle with one broken bond.
 inline Snapshot tiny_snapshot(double t, double roll_deg) {
   std::vector<std::pair<Eigen::Vector2d, Kind>> ps;
   const double l0 = 0.005;
@@ -46,7 +46,7 @@ inline Snapshot tiny_snapshot(double t, double roll_deg) {
   return snap;
 }
 
-// Writes run.json, probes.csv and snapshots/ into dir (created). Returns dir.
+// Writes run.json, probes.csv and `frames` snapshots 0.1 s apart into dir (created). Returns dir.
 inline std::string make_tiny_run(const std::string& dir, int frames, const std::string& render_json =
                                      R"({"width": 320, "height": 180, "fps": 10})") {
   namespace fs = std::filesystem;
