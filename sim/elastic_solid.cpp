@@ -272,6 +272,39 @@ void ElasticSolid::update_correction() {
     if (!quadratic_ok)
       for (int k = b0; k < b1; ++k) store(k, vol_ * (L * grad(k)));
   }
+  // per-bond data of the force loop: mirror gradient G_ji, sum_j G_ij, X_ij, hourglass weights
+  const bool anti = opt_.clamp_model == SolidOptions::ClampModel::Antisymmetric;
+  const std::size_t nb = col_.size();
+  gm_.resize(2 * nb);
+  xr_.resize(2 * nb);
+  hc_.resize(nb);
+  fa_.resize(2 * nb);
+  sumg_.assign(2 * static_cast<std::size_t>(N), 0.0);
+  const double hg = opt_.hourglass * desc_.youngs_modulus;
+  const double spring = desc_.youngs_modulus;
+  for (Eigen::Index i = 0; i < N; ++i) {
+    const std::size_t si = static_cast<std::size_t>(i);
+    const bool wi = weak_[si] != 0;
+    for (int k = row_[si]; k < row_[si + 1]; ++k) {
+      const std::size_t sk = static_cast<std::size_t>(k), sm = static_cast<std::size_t>(mir_[sk]);
+      const Eigen::Index j = col_[sk];
+      gm_[2 * sk] = gc_[2 * sm];
+      gm_[2 * sk + 1] = gc_[2 * sm + 1];
+      sumg_[2 * si] += gc_[2 * sk];
+      sumg_[2 * si + 1] += gc_[2 * sk + 1];
+      xr_[2 * sk] = X_(0, j) - X_(0, i);
+      xr_[2 * sk + 1] = X_(1, j) - X_(1, i);
+      const bool wj = weak_[static_cast<std::size_t>(j)] != 0 || (j >= n_ && anti);
+      const double c0 = vol_ * vol_ * w_[sk] / (r0_[sk] * r0_[sk]);
+      double ai = 0, aj = 0;
+      if (!wi && !wj) ai = aj = 0.5;
+      else if (!wi) ai = 1;
+      else if (!wj) aj = 1;
+      fa_[2 * sk] = ai;
+      fa_[2 * sk + 1] = aj;
+      hc_[sk] = (ai + aj > 0) ? hg * c0 : spring * c0;
+    }
+  }
 }
 
 Eigen::Matrix2d ElasticSolid::compute_F(Eigen::Index i) const {
@@ -326,52 +359,46 @@ void ElasticSolid::compute_stress(const Eigen::Matrix2Xd& x) const {
 }
 
 void ElasticSolid::accumulate_forces(const Eigen::Matrix2Xd& x, Eigen::Matrix2Xd& acc) const {
-  const double V = vol_, VV = vol_ * vol_;
+  const double V = vol_;
   const double inv_m = 1.0 / mass_;
-  const double hg = opt_.hourglass * desc_.youngs_modulus;
-  const double spring = desc_.youngs_modulus;  // central spring between two weak particles
   const Eigen::Index n = n_;
   const bool anti = opt_.clamp_model == SolidOptions::ClampModel::Antisymmetric;
 #pragma omp parallel for schedule(static) if (n > 2000)
   for (Eigen::Index i = 0; i < n; ++i) {
     const std::size_t si = static_cast<std::size_t>(i);
     const int b0 = row_[si], b1 = row_[si + 1];
-    const Eigen::Matrix2d Pi = P_[si];
+    const Eigen::Matrix2d& Pi = P_[si];
     const Eigen::Matrix2d& Fi = F_[si];
-    const bool wi = weak_[si] != 0;
     const double xi = x(0, i), yi = x(1, i);
-    double fx = 0, fy = 0;
+    // f_i = V sum_j (P_i G_ij - P_j G_ji) = V P_i (sum_j G_ij) - V sum_j P_j G_ji
+    double fx = V * (Pi(0, 0) * sumg_[2 * si] + Pi(0, 1) * sumg_[2 * si + 1]);
+    double fy = V * (Pi(1, 0) * sumg_[2 * si] + Pi(1, 1) * sumg_[2 * si + 1]);
     for (int k = b0; k < b1; ++k) {
       const std::size_t sk = static_cast<std::size_t>(k);
-      const int j = col_[sk];
-      const std::size_t sj = static_cast<std::size_t>(j);
-      // f_i = V sum_j (P_i G_ij - P_j G_ji)
-      const std::size_t sm = static_cast<std::size_t>(mir_[sk]);
-      const double gx = gc_[2 * sk], gy = gc_[2 * sk + 1];
-      const double hx = gc_[2 * sm], hy = gc_[2 * sm + 1];
+      const std::size_t sj = static_cast<std::size_t>(col_[sk]);
       const Eigen::Matrix2d& Pj = P_[sj];
-      fx += V * (Pi(0, 0) * gx + Pi(0, 1) * gy - Pj(0, 0) * hx - Pj(0, 1) * hy);
-      fy += V * (Pi(1, 0) * gx + Pi(1, 1) * gy - Pj(1, 0) * hx - Pj(1, 1) * hy);
-      // hourglass control / weak-pair spring
-      const double Xx = X_(0, j) - X_(0, i), Xy = X_(1, j) - X_(1, i);
-      const double ux = x(0, j) - xi, uy = x(1, j) - yi;
-      const double r0 = r0_[sk];
-      const double c0 = VV * w_[sk] / (r0 * r0);
-      const bool wj = weak_[sj] != 0 || (j >= n && anti);
-      if (!wi || !wj) {
-        if (hg == 0) continue;
-        Eigen::Matrix2d Fb;
-        if (!wi && !wj) Fb = 0.5 * (Fi + F_[sj]);
-        else if (!wi) Fb = Fi;
-        else Fb = F_[sj];
-        fx += hg * c0 * (ux - (Fb(0, 0) * Xx + Fb(0, 1) * Xy));
-        fy += hg * c0 * (uy - (Fb(1, 0) * Xx + Fb(1, 1) * Xy));
+      const double hx = gm_[2 * sk], hy = gm_[2 * sk + 1];
+      fx -= V * (Pj(0, 0) * hx + Pj(0, 1) * hy);
+      fy -= V * (Pj(1, 0) * hx + Pj(1, 1) * hy);
+      // hourglass control (x_ij - Fbar X_ij), or a central spring between two weak particles
+      const double ux = x(0, sj) - xi, uy = x(1, sj) - yi;
+      const double c = hc_[sk];
+      if (c == 0) continue;
+      const double Xx = xr_[2 * sk], Xy = xr_[2 * sk + 1];
+      const double ai = fa_[2 * sk], aj = fa_[2 * sk + 1];
+      if (ai + aj > 0) {
+        const Eigen::Matrix2d& Fj = F_[sj];
+        const double px = ai * (Fi(0, 0) * Xx + Fi(0, 1) * Xy) + aj * (Fj(0, 0) * Xx + Fj(0, 1) * Xy);
+        const double py = ai * (Fi(1, 0) * Xx + Fi(1, 1) * Xy) + aj * (Fj(1, 0) * Xx + Fj(1, 1) * Xy);
+        fx += c * (ux - px);
+        fy += c * (uy - py);
       } else {
         const double r = std::sqrt(ux * ux + uy * uy);
         if (r > 0) {
-          const double s = spring * c0 * (r - r0) / r;
-          fx += s * ux;
-          fy += s * uy;
+          const double r0 = r0_[sk];
+          const double f = c * (r - r0) / r;
+          fx += f * ux;
+          fy += f * uy;
         }
       }
     }
@@ -457,7 +484,7 @@ long ElasticSolid::intact_bonds() const { return static_cast<long>(col_.size() /
 
 int ElasticSolid::update_bonds() {
   if (!desc_.break_strain) return 0;
-  const double limit = *desc_.break_strain;
+  const double limit2 = (1 + *desc_.break_strain) * (1 + *desc_.break_strain);
   const Eigen::Index N = x_.cols();
   int broke = 0;
   for (Eigen::Index i = 0; i < N; ++i) {
@@ -466,8 +493,7 @@ int ElasticSolid::update_bonds() {
       const int j = col_[static_cast<std::size_t>(k)];
       if (j < i || i >= n_) continue;  // each pair once; ghost-ghost pairs are images only
       const double r0 = r0_[static_cast<std::size_t>(k)];
-      const double r = (x_.col(j) - x_.col(i)).norm();
-      if ((r - r0) / r0 < limit) continue;
+      if ((x_.col(j) - x_.col(i)).squaredNorm() < r0 * r0 * limit2) continue;
       flag_[static_cast<std::size_t>(k)] = 1;
       const int c0 = row_[static_cast<std::size_t>(j)], c1 = row_[static_cast<std::size_t>(j) + 1];
       for (int m = c0; m < c1; ++m)

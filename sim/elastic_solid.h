@@ -2,33 +2,50 @@
 // gradients, plane strain, explicit sub-stepping, bond breaking. SI units, tank frame, 2D (forces
 // and masses per metre of depth).
 //
-// Model (objective; replaces the paper's pairwise Eqs. 17-22, which are not rotation invariant):
-//   Reference positions X, volume V = dx*dy, mass m = rho*V. Bonds: pairs with |X_j - X_i| < re,
-//   re = re_factor * spacing, kernel W = Wendland C2 with support re (2D normalised).
-//   grad W_ij = dW/dr(|X_ij|) (X_i - X_j)/|X_ij|                (reference gradient, w.r.t. X_i)
-//   B_i = sum_j V (X_j - X_i) (grad W_ij)^T,  L_i = B_i^-T          (kernel-gradient correction)
-//   F_i = sum_j V (x_j - x_i) (L_i grad W_ij)^T                     (deformation gradient; exact for
-//                                                                     any affine motion)
-//   P_i = mu (F - F^-T) + lambda ln(J) F^-T, J = det F               (compressible neo-Hookean,
-//         plane strain: F_33 = 1; default)  or  P = F (lambda tr(E) I + 2 mu E), E = (F^T F - I)/2
-//         (St. Venant-Kirchhoff). Both reduce to the paper's Eqs. 13-14 (Hooke's law with Lame
-//         constants lambda, mu of Eqs. 15-16) for small strain, and give zero stress for F = R.
-//   f_i = sum_j V V (P_i L_i + P_j L_j) grad W_ij                    (= -dE/dx_i, E = sum V Psi(F))
-//   Hourglass (zero-energy mode) control, Ganzenmueller (2015) style, vector form with the
-//   bond-averaged F (zero for any quadratic field, so it does not stiffen bending):
-//   f_i += alpha E_young V V W_ij / |X_ij|^2 (x_ij - (F_i + F_j)/2 X_ij), x_ij = x_j - x_i.
-//   Momentum: rho dv/dt = f/V + rho a_ext (paper Eq. 12), symplectic Euler (paper Eqs. 23-24),
-//   sub-steps h <= cfl * spacing / c_p, c_p = sqrt((lambda + 2 mu)/rho) (P-wave speed).
-// Reference: Gray, Monaghan & Swift (2001) CMAME 190; Vignjevic et al. (2006) total-Lagrangian SPH;
-// Ganzenmueller (2015) CMAME 286, hourglass control; SPHinXsys (Zhang et al. 2021) solid dynamics.
-//
-// Clamp: each clamped side gets ceil(re_factor) + 1 layers of fixed ghost particles OUTSIDE the
-// rectangle (same lattice), which belong to this module only; the free length is the rectangle's.
-// Damage (paper Sec. 3.5): a bond breaks permanently when (|x_ij| - |X_ij|)/|X_ij| >= break_strain;
-// L_i is then recomputed from the remaining bonds. A particle whose remaining neighbourhood cannot
-// support a gradient (fewer than 3 bonds or a near-singular B_i) carries no stress of its own; it is
-// still held by its neighbours' stresses, and bonds between two such particles act as central
-// springs. A particle with no bonds left is free.
+// Model (objective; replaces the paper's pairwise Eqs. 17-22, whose shear term Eq. 18 uses the raw
+// relative displacement u_ij and so is not rotation invariant):
+//   Reference positions X, volume V = W H / (nx ny), mass m = rho V. Bonds: pairs with
+//   |X_j - X_i| < re = re_factor * pitch, both directions stored (CSR).
+//   F_i = sum_j (x_j - x_i) G_ij^T, with gradient weights G_ij fixed in the reference state:
+//     default (SolidGradient::Quadratic): weighted least-squares fit of a quadratic polynomial
+//     in X_ij (weights 1 - (r/re)^2), G_ij = first-derivative row of the fit; exact for linear
+//     and quadratic displacement fields, so the bending strain of surface particles is exact;
+//     fallback / SolidGradient::Linear: G_ij = V L_i grad W_ij, L_i = (sum_j V X_ij grad W_ij^T)^-T
+//     (kernel-gradient correction, W = Wendland C2 of support re). Both reproduce F = R exactly
+//     for a rigid motion, so P = 0 at round-off.
+//   P_i = mu (F - F^-T) + lambda ln(J) F^-T, J = det F (compressible neo-Hookean, plane strain
+//     F_33 = 1; default), or P = F (lambda tr(E) I + 2 mu E), E = (F^T F - I)/2 (St.
+//     Venant-Kirchhoff). For small strain both are the paper's Eqs. 13-14: pressure
+//     p = -lambda eps_rr and deviatoric 2 mu eps, with the Lame constants of Eqs. 15-16.
+//   f_i = -dE/dx_i, E = sum_i V Psi(F_i):  f_i = V sum_j (P_i G_ij - P_j G_ji)
+//     (for G = V L grad W: f_i = sum_j V^2 (P_i L_i + P_j L_j) grad W_ij); this is the discrete
+//     form of the paper's Eq. 12, rho dv/dt = div(sigma) (its Eqs. 20-22 are pairwise versions).
+//   Hourglass control (Ganzenmueller 2015, vector form with the bond-averaged F, which is zero
+//   for any quadratic field and so does not stiffen bending):
+//     f_i += alpha E V^2 W_ij / |X_ij|^2 (x_ij - (F_i + F_j)/2 X_ij),  x_ij = x_j - x_i.
+//   No artificial damping (options.damping = 0; the tests use it only to reach a static state).
+//   Time: symplectic Euler (paper Eqs. 23-24) in sub-steps h <= cfl * min(dx, dy) / c_p,
+//   c_p = sqrt((lambda + 2 mu) / rho), the P-wave speed (250 m/s for the baffle, nu = 0.49).
+// Lattice: n particles across a side of length W sit at pitch W / sqrt(n^2 - 1) about its
+//   centre, so sum V y^2 = W^3/12 per unit length (the section's exact second moment; cell centres
+//   at pitch W/n give 1 - 1/n^2 of it, -6 % with 4 particles across); volume and mass are exact.
+// Clamp: each clamped side gets ceil(re_factor) + 1 layers of ghost particles OUTSIDE the
+//   rectangle, owned by this module (never exported). Each ghost takes the opposite displacement of
+//   the free particle mirrored across the side (u_g = -u_m, odd continuation: u = 0 on the side,
+//   the free length is exactly the rectangle's); ghosts carry no stress, and by the chain rule
+//   their forces act on their mirrors (conservative). ClampModel::Fixed keeps them at rest instead.
+// Damage (paper Sec. 3.5): a bond breaks permanently when (|x_ij| - |X_ij|)/|X_ij| >= break_strain
+//   (bonds from free particles to clamp ghosts included: damage at the clamp). G_ij and L_i are
+//   then recomputed from the remaining bonds. A particle whose remaining neighbourhood cannot
+//   support a gradient (< 3 bonds or 4 det B / tr(B)^2 < 0.25) carries no stress of its own; its
+//   neighbours' stresses still hold it, and a bond between two such particles is a central spring
+//   (stiffness E V^2 W / |X_ij|^2). A particle with no bonds left is free.
+// Accuracy (dry baffle 4 x 57.4 mm, E = 4 MPa, nu = 0.49; tests/physics/test_solid_physics.cpp):
+//   spacing 1 mm (4 across): f1 -0.5 %, static deflection +0.7 %; 2 mm (2 across) is unusable
+//   (the quadratic fit degenerates, f1 about +100 %): use spacing_ratio <= 0.25 at l0 = 4 mm.
+// References: Gray, Monaghan & Swift (2001) CMAME 190:6641; Vignjevic, Reveles & Campbell (2006)
+//   total-Lagrangian SPH; Ganzenmueller (2015) CMAME 286:87, hourglass control; SPHinXsys
+//   (Zhang et al. 2021) solid dynamics; Idelsohn et al. (2008) for the baffle data.
 #pragma once
 
 #include <Eigen/Core>
@@ -48,7 +65,7 @@ enum class SolidGradient { Linear, Quadratic };
 
 struct SolidOptions {
   double re_factor = 2.1;   // kernel support radius / solid spacing
-  double cfl = 0.3;         // sub-step = cfl * min(dx, dy) / c_p
+  double cfl = 0.5;         // sub-step = cfl * min(dx, dy) / c_p (unstable above ~0.8)
   double hourglass = 0.05;  // alpha, dimensionless hourglass-control coefficient (0 = off)
   double damping = 0.0;     // 1/s, mass-proportional velocity damping (statics / tests; 0 = none)
   SolidMaterial material = SolidMaterial::NeoHookean;
@@ -156,6 +173,11 @@ class ElasticSolid {
   std::vector<double> gw_;   // reference kernel gradient, 2 per bond
   std::vector<double> gc_;   // gradient weights G_ij (1/m, includes V), 2 per bond
   std::vector<int> mir_;     // index of the bond (j, i) in row j
+  std::vector<double> gm_;   // G_ji (the mirror bond's weights), 2 per bond
+  std::vector<double> xr_;   // X_j - X_i, 2 per bond
+  std::vector<double> hc_;   // hourglass (or weak-pair spring) coefficient, N/m^2 per m
+  std::vector<double> fa_;   // weights of F_i, F_j in the bond's Fbar, 2 per bond
+  std::vector<double> sumg_; // sum_j G_ij per particle, 2 per particle
   std::vector<double> w_;    // kernel value at |X_ij|
   std::vector<double> r0_;   // |X_ij|
   std::vector<char> weak_;   // per particle: carries no stress
