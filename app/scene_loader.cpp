@@ -86,6 +86,12 @@ std::vector<KeySpec> make_schema() {
     k.hi = le(5);
   }
   {
+    KeySpec& k = add("resolution.re_laplacian_factor", KeyType::Number, d.re_laplacian_factor, "",
+                     "kernel radius of the Laplacian / l0 (standard MPS uses a wider one)");
+    k.lo = gt(1);
+    k.hi = le(5);
+  }
+  {
     KeySpec& k = add("resolution.beta", KeyType::Number, d.beta, "",
                      "free-surface threshold: a particle with n* < beta n0 is on the surface");
     k.lo = gt(0);
@@ -692,6 +698,7 @@ SceneDesc to_scene_desc(const json& r) {
   d.gravity = r["gravity"];
   d.l0 = r["resolution"]["l0"];
   d.re_factor = r["resolution"]["re_factor"];
+  d.re_laplacian_factor = r["resolution"]["re_laplacian_factor"];
   d.beta = r["resolution"]["beta"];
 
   const json& t = r["time"];

@@ -115,6 +115,7 @@ TEST_F(Loader, DefaultsFilledAndConsistentWithSceneDesc) {
   EXPECT_EQ(d.gravity, def.gravity);
   EXPECT_EQ(d.l0, def.l0);
   EXPECT_EQ(d.re_factor, def.re_factor);
+  EXPECT_EQ(d.re_laplacian_factor, def.re_laplacian_factor);
   EXPECT_EQ(d.beta, def.beta);
   EXPECT_EQ(d.courant, def.courant);
   EXPECT_EQ(d.dt_max, def.dt_max);
