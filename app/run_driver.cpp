@@ -277,6 +277,9 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   };
 
   const double t_end = desc.t_end;
+  log << "slosh: " << desc.name << ": " << rec.counts.fluid << " fluid, " << rec.counts.solid
+      << " solid, " << rec.counts.wall + rec.counts.dummy << " wall particles; " << number(t_end)
+      << " s into " << dir << '\n';
   Progress progress(t_end, options.progress_tty, log);
   try {
     save_record();
