@@ -191,6 +191,7 @@ void ElasticSolid::build_bonds() {
     row_[static_cast<std::size_t>(i + 1)] = static_cast<int>(col_.size());
   }
   gc_.assign(gw_.size(), 0.0);
+  ls_.assign(col_.size(), -1.0);
   flag_.assign(col_.size(), 0);
   build_mirror();
 }
@@ -229,7 +230,12 @@ void ElasticSolid::update_correction() {
     Eigen::Matrix2d B = Eigen::Matrix2d::Zero();
     for (int k = b0; k < b1; ++k) B += vol_ * bond_vec(k) * grad(k).transpose();
     const double tr = B.trace(), det = B.determinant();
-    const bool weak = (b1 - b0) < kMinBonds || !(tr > 0) || 4 * det / (tr * tr) < kWeakIsotropy;
+    // a free particle that has lost a bond carries no stress of its own any more (like element
+    // erosion): re-fitting the gradient on a torn, one-sided stencil injects energy and makes the
+    // crack explode
+    const bool damaged = i < n_ && static_cast<std::size_t>(i) < broken_all_.size() &&
+                         broken_all_[static_cast<std::size_t>(i)] > 0;
+    const bool weak = damaged || (b1 - b0) < kMinBonds || !(tr > 0) || 4 * det / (tr * tr) < kWeakIsotropy;
     weak_[static_cast<std::size_t>(i)] = weak ? 1 : 0;
     if (weak) {
       L_[static_cast<std::size_t>(i)].setZero();
@@ -303,6 +309,9 @@ void ElasticSolid::update_correction() {
       fa_[2 * sk] = ai;
       fa_[2 * sk + 1] = aj;
       hc_[sk] = (ai + aj > 0) ? hg * c0 : spring * c0;
+      // a spring switched on between two stress-free particles starts unstressed (no energy
+      // injected when particles lose their stress)
+      if (ai + aj == 0 && ls_[sk] < 0) ls_[sk] = (x_.col(j) - x_.col(i)).norm();
     }
   }
 }
@@ -395,8 +404,7 @@ void ElasticSolid::accumulate_forces(const Eigen::Matrix2Xd& x, Eigen::Matrix2Xd
       } else {
         const double r = std::sqrt(ux * ux + uy * uy);
         if (r > 0) {
-          const double r0 = r0_[sk];
-          const double f = c * (r - r0) / r;
+          const double f = c * (r - ls_[sk]) / r;
           fx += f * ux;
           fy += f * uy;
         }
@@ -519,6 +527,7 @@ int ElasticSolid::update_bonds() {
       gw_[2 * out + 1] = gw_[2 * sk + 1];
       w_[out] = w_[sk];
       r0_[out] = r0_[sk];
+      ls_[out] = ls_[sk];
       ++out;
     }
     start = b1;
@@ -529,6 +538,7 @@ int ElasticSolid::update_bonds() {
   gc_.resize(2 * out);
   w_.resize(out);
   r0_.resize(out);
+  ls_.resize(out);
   std::fill(flag_.begin(), flag_.end(), 0);
   flag_.resize(out);
   build_mirror();
@@ -607,6 +617,30 @@ Eigen::Vector2d ElasticSolid::tip_position() const {
     p += tip_w_[k] * (x_.col(i) + F * d);
   }
   return p;
+}
+
+double ElasticSolid::strain_energy(const Eigen::Matrix2d& F) const {
+  if (opt_.material == SolidMaterial::StVenantKirchhoff) {
+    const Eigen::Matrix2d E = 0.5 * (F.transpose() * F - Eigen::Matrix2d::Identity());
+    return 0.5 * lambda_ * E.trace() * E.trace() + mu_ * (E * E).trace();
+  }
+  const double J = std::max(F.determinant(), kMinJ), lnJ = std::log(J);
+  return 0.5 * mu_ * ((F.transpose() * F).trace() - 2 - 2 * lnJ) + 0.5 * lambda_ * lnJ * lnJ;
+}
+
+double ElasticSolid::elastic_energy() const {
+  double e = 0;
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    const std::size_t si = static_cast<std::size_t>(i);
+    if (!weak_[si]) e += vol_ * strain_energy(compute_F(i));
+    for (int k = row_[si]; k < row_[si + 1]; ++k) {
+      const std::size_t sk = static_cast<std::size_t>(k);
+      if (fa_[2 * sk] + fa_[2 * sk + 1] > 0 || col_[sk] < i) continue;
+      const double dl = (x_.col(col_[sk]) - x_.col(i)).norm() - ls_[sk];
+      e += 0.5 * hc_[sk] * dl * dl;
+    }
+  }
+  return e;
 }
 
 double ElasticSolid::kinetic_energy() const {

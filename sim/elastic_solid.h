@@ -35,11 +35,13 @@
 //   the free length is exactly the rectangle's); ghosts carry no stress, and by the chain rule
 //   their forces act on their mirrors (conservative). ClampModel::Fixed keeps them at rest instead.
 // Damage (paper Sec. 3.5): a bond breaks permanently when (|x_ij| - |X_ij|)/|X_ij| >= break_strain
-//   (bonds from free particles to clamp ghosts included: damage at the clamp). G_ij and L_i are
-//   then recomputed from the remaining bonds. A particle whose remaining neighbourhood cannot
-//   support a gradient (< 3 bonds or 4 det B / tr(B)^2 < 0.25) carries no stress of its own; its
-//   neighbours' stresses still hold it, and a bond between two such particles is a central spring
-//   (stiffness E V^2 W / |X_ij|^2). A particle with no bonds left is free.
+//   (bonds from free particles to clamp ghosts included: damage at the clamp). A free particle
+//   that has lost a bond carries no stress of its own any more (element erosion: re-fitting its
+//   gradient on the torn, one-sided stencil injects energy and the crack explodes); it is still
+//   held by its intact neighbours' stresses (their F uses its position), and a bond between two
+//   such particles is a central spring (stiffness E V^2 W / |X_ij|^2, unstressed when it appears). The same holds for a particle
+//   whose neighbourhood cannot support a gradient (< 3 bonds or 4 det B / tr(B)^2 < 0.25). A
+//   particle with no bonds left is free.
 // Accuracy (dry baffle 4 x 57.4 mm, E = 4 MPa, nu = 0.49; tests/physics/test_solid_physics.cpp):
 //   spacing 1 mm (4 across): f1 -0.5 %, static deflection +0.7 %; 2 mm (2 across) is unusable
 //   (the quadratic fit degenerates, f1 about +100 %): use spacing_ratio <= 0.25 at l0 = 4 mm.
@@ -148,6 +150,9 @@ class ElasticSolid {
   Eigen::Vector2d tip_position() const;
 
   double kinetic_energy() const;  // J per metre of depth, free particles
+  // J per metre of depth: sum V Psi(F) over the stress-carrying free particles plus the weak-pair
+  // springs (the hourglass term is not counted)
+  double elastic_energy() const;
 
  private:
   void build_bonds();
@@ -157,6 +162,7 @@ class ElasticSolid {
   void accumulate_forces(const Eigen::Matrix2Xd& x, Eigen::Matrix2Xd& acc) const;
   Eigen::Matrix2d compute_F(Eigen::Index i) const;
   Eigen::Matrix2d stress_P(const Eigen::Matrix2d& F) const;
+  double strain_energy(const Eigen::Matrix2d& F) const;  // Psi, J/m^3
 
   SolidDesc desc_;
   SolidOptions opt_;
@@ -180,6 +186,7 @@ class ElasticSolid {
   std::vector<double> sumg_; // sum_j G_ij per particle, 2 per particle
   std::vector<double> w_;    // kernel value at |X_ij|
   std::vector<double> r0_;   // |X_ij|
+  std::vector<double> ls_;   // rest length of a weak-pair spring (m; < 0: not a spring yet)
   std::vector<char> weak_;   // per particle: carries no stress
   std::vector<int> ghost_mirror_;     // per ghost (index - size()): mirrored free particle
   std::vector<double> ghost_sign_;    // -1 across one clamped side, +1 in a doubly clamped corner

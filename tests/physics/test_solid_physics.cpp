@@ -2,6 +2,7 @@
 // theory. Each test prints its measured value next to the analytic reference.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -165,6 +166,50 @@ TEST(SolidDynamics, GrayMonaghanSwiftOscillatingPlate) {
               solid.spacing() * 1e3, T, T_ref, 100 * (T / T_ref - 1), amp * 1e3,
               Vf * c0 / omega * 1e3);
   EXPECT_NEAR(T, T_ref, 0.03 * T_ref);
+}
+
+// Damage (paper Sec. 3.5, VALIDATION 13 without the fluid): the soft baffle (E = 5e5 Pa,
+// break_strain 0.05) under a growing uniform pressure difference breaks first at the clamped end
+// (within the bottom two particle rows, where the bending moment is largest), then collapses
+// without blowing up: kinetic + elastic energy never exceed the work the load has done on it
+// (breaking only removes energy; 2 % allowed for the time discretisation and hourglass term).
+TEST(SolidDamage, SoftBaffleBreaksAtTheClampAndStaysBounded) {
+  SolidDesc d = baffle(5.0e5);
+  d.break_strain = 0.05;
+  ElasticSolid solid(d, 0.25 * 0.004);
+  const double t = d.rect.max.x() - d.rect.min.x();
+  const double rate = 200.0;  // Pa/s
+  const double dt = 1e-4;
+  Eigen::Matrix2Xd a = Eigen::Matrix2Xd::Zero(2, solid.size());
+  double t_break = -1, time = 0, work = 0, worst = 0;
+  int first_row = -1;
+  while (time < 1.0) {
+    a.row(0).setConstant(rate * (time + dt / 2) / (d.density * t));
+    const Eigen::Matrix2Xd x_before = solid.x();
+    solid.advance(dt, a);
+    time += dt;
+    work += solid.particle_mass() * (a.array() * (solid.x() - x_before).array()).sum();
+    if (time > 0.05)
+      worst = std::max(worst, (solid.kinetic_energy() + solid.elastic_energy()) / work);
+    if (t_break < 0 && solid.broken_bonds() > 0) {
+      t_break = time;
+      for (Eigen::Index i = 0; i < solid.size(); ++i)
+        if (solid.broken_per_particle()(i) > 0) {
+          const int row = static_cast<int>(i / solid.nx());
+          first_row = first_row < 0 ? row : std::min(first_row, row);
+        }
+    }
+    if (t_break > 0 && time > t_break + 0.1) break;
+    ASSERT_TRUE(solid.x().allFinite()) << "t = " << time;
+  }
+  const double vmax = solid.v().colwise().norm().maxCoeff();
+  std::printf("[damage] first break at t = %.3f s (load %.1f Pa) in particle row %d; %d bonds broken "
+              "0.1 s later, max speed %.2f m/s; max (kinetic + elastic energy) / work of the load %.4f\n",
+              t_break, rate * t_break, first_row, solid.broken_bonds(), vmax, worst);
+  ASSERT_GT(t_break, 0);
+  EXPECT_LE(first_row, 1);
+  EXPECT_GT(solid.broken_bonds(), 10);
+  EXPECT_LT(worst, 1.02);
 }
 
 }  // namespace

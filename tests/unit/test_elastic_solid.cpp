@@ -140,6 +140,9 @@ TEST(ElasticSolid, UniformStretchGivesPlaneStrainStress) {
       ASSERT_NEAR(sig(2, 2), lam * e, 1e-4 * (lam + 2 * mu) * e) << i;
       ASSERT_NEAR(sig(0, 1), 0.0, 1e-4 * (lam + 2 * mu) * e) << i;
     }
+    // strain energy of that state: (lambda + 2 mu) e^2 / 2 per unit volume
+    const double U_ref = 0.5 * (lam + 2 * mu) * e * e * s.particle_volume() * s.size();
+    EXPECT_NEAR(s.elastic_energy(), U_ref, 1e-3 * U_ref);
     // von Mises of that state
     const double vm_ref = 2 * mu * e;  // |sxx - syy| = 2 mu e, syy = szz
     EXPECT_NEAR(s.von_mises()(s.size() / 2), vm_ref, 1e-3 * vm_ref);
