@@ -144,14 +144,22 @@ void draw_chart(Canvas& canvas, const Chart& chart, Box box, float font_size) {
   if (chart.cursor && *chart.cursor >= chart.x_min && *chart.cursor <= chart.x_max) {
     const float cx = X(*chart.cursor);
     canvas.rect(cx - 1.0f, py0, cx + 1.0f, py1, kCursor);
-    // a dot on each series at the cursor time (the last row not after it)
+    // a dot on each series at the cursor time, interpolated between the rows around it
     for (const ChartSeries& s : chart.series) {
       if (!s.x || !s.y) continue;
-      const std::size_t n = std::min(s.x->size(), s.y->size());
+      const std::vector<double>& xs = *s.x;
+      const std::vector<double>& ys = *s.y;
+      const std::size_t n = std::min(xs.size(), ys.size());
       std::size_t k = n;
-      for (std::size_t i = 0; i < n && (*s.x)[i] <= *chart.cursor + 1e-12; ++i) k = i;
-      if (k < n && std::isfinite((*s.y)[k]))
-        canvas.disc(X((*s.x)[k]), Y(std::clamp((*s.y)[k] * s.scale, lo, hi)), 2.2f * lw, s.color);
+      for (std::size_t i = 0; i < n && xs[i] <= *chart.cursor + 1e-12; ++i) k = i;
+      if (k >= n || !std::isfinite(ys[k])) continue;
+      double x = xs[k], y = ys[k];
+      if (k + 1 < n && std::isfinite(ys[k + 1]) && xs[k + 1] > xs[k]) {
+        const double f = (*chart.cursor - xs[k]) / (xs[k + 1] - xs[k]);
+        x = *chart.cursor;
+        y = ys[k] + f * (ys[k + 1] - ys[k]);
+      }
+      canvas.disc(X(x), Y(std::clamp(y * s.scale, lo, hi)), 2.2f * lw, s.color);
     }
   }
   canvas.rect_outline(px0, py0, px1, py1, 1.0f, kAxis);
