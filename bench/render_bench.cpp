@@ -87,8 +87,7 @@ slosh::render::ProbeTable synthetic_probes() {
 }
 
 // Replaces the rows of the render table in BENCHMARKS.md that have the same configuration key.
-void update_markdown(const std::string& path, const std::string& key, const std::string& row,
-                     const std::string& command) {
+void update_markdown(const std::string& path, const std::string& key, const std::string& row) {
   const std::string begin = "<!-- render-bench:begin -->", end = "<!-- render-bench:end -->";
   std::string text;
   if (std::ifstream in(path); in) {
@@ -113,12 +112,13 @@ void update_markdown(const std::string& path, const std::string& key, const std:
   rows.push_back(row);
   std::ostringstream out;
   out << begin << "\n"
-      << "Produced by `" << command << "` (bench/render_bench.cpp): a synthetic state of the paper's\n"
-      << "benchmark size, with the probe strip. `draw` is the OSMesa\n"
-      << "render into memory, `png` the PNG encode and write (stb_image_write). `slosh render` overlaps the\n"
-      << "two (the PNG of one frame is written while the next is drawn).\n\n"
-      << "| configuration | particles drawn | frames | draw ms/frame | png ms/frame | total ms/frame | machine (1-min load) |\n"
-      << "|---|---|---|---|---|---|---|\n";
+      << "Rows written by bench/render_bench.cpp (build target slosh_render_bench; each row names its\n"
+      << "command): a synthetic state of the paper's benchmark size at l0 = 2 mm, with the probe strip.\n"
+      << "`draw` is the OSMesa (llvmpipe) render into memory, `png` the PNG encode (stb_image_write\n"
+      << "with zlib level 2) and write. `slosh render` overlaps the two: one frame's PNG is written\n"
+      << "while the next is drawn. The machine is shared: the 1-min load average says how busy it was.\n\n"
+      << "| configuration | particles drawn | frames | draw ms/frame | png ms/frame | total ms/frame | machine (1-min load) | command |\n"
+      << "|---|---|---|---|---|---|---|---|\n";
   for (const std::string& r : rows) out << r << "\n";
   text.replace(b, e - b, out.str());
   std::ofstream(path) << text;
@@ -194,11 +194,11 @@ int main(int argc, char** argv) {
   std::string load = "?";
   if (std::ifstream la("/proc/loadavg"); la) la >> load;  // other jobs on the machine skew the figures
   const std::string key = std::to_string(width) + "x" + std::to_string(height) + ", l0 = 2 mm, " + field + ", " + frame;
-  char row[512];
-  std::snprintf(row, sizeof row, "| %s | %ld | %d | %.1f | %.1f | %.1f | %s, %u threads, load %s |", key.c_str(),
-                drawn, frames, draw_ms, png_ms, draw_ms + png_ms, machine.c_str(), std::thread::hardware_concurrency(),
-                load.c_str());
-  update_markdown(markdown, key, row, command);
+  char row[1024];
+  std::snprintf(row, sizeof row, "| %s | %ld | %d | %.1f | %.1f | %.1f | %s, %u threads, load %s | `%s` |",
+                key.c_str(), drawn, frames, draw_ms, png_ms, draw_ms + png_ms, machine.c_str(),
+                std::thread::hardware_concurrency(), load.c_str(), command.c_str());
+  update_markdown(markdown, key, row);
   std::printf("updated %s\n", markdown.c_str());
   return 0;
 }
