@@ -60,10 +60,12 @@ ElasticSolid::ElasticSolid(const SolidDesc& desc, double spacing, const SolidOpt
     throw std::invalid_argument("elastic solid: re_factor must be in (1, 5)");
   nx_ = static_cast<int>(std::lround(W / spacing));
   ny_ = static_cast<int>(std::lround(H / spacing));
-  if (nx_ < 2 || ny_ < 2)
+  if (nx_ < 3 || ny_ < 3)
     throw std::invalid_argument("elastic solid: rectangle " + std::to_string(W) + " x " +
                                 std::to_string(H) + " m is too small for spacing " +
-                                std::to_string(spacing) + " m (needs >= 2 particles across)");
+                                std::to_string(spacing) +
+                                " m: bending needs >= 3 particles across (" + std::to_string(nx_) +
+                                " x " + std::to_string(ny_) + "); use a smaller spacing_ratio");
   dx_ = W / nx_;
   dy_ = H / ny_;
   spacing_ = std::sqrt(dx_ * dy_);

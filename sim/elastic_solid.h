@@ -43,8 +43,8 @@
 //   whose neighbourhood cannot support a gradient (< 3 bonds or 4 det B / tr(B)^2 < 0.25). A
 //   particle with no bonds left is free.
 // Accuracy (dry baffle 4 x 57.4 mm, E = 4 MPa, nu = 0.49; tests/physics/test_solid_physics.cpp):
-//   spacing 1 mm (4 across): f1 -0.5 %, static deflection +0.7 %; 2 mm (2 across) is unusable
-//   (the quadratic fit degenerates, f1 about +100 %): use spacing_ratio <= 0.25 at l0 = 4 mm.
+//   spacing 4/3 mm (3 across): f1 -0.1 %, static deflection -0.1 %; 1 mm (4 across): -0.5 %,
+//   +0.7 %; 2 mm (2 across) is rejected (f1 about +100 %): spacing_ratio <= 1/3 at l0 = 4 mm.
 // References: Gray, Monaghan & Swift (2001) CMAME 190:6641; Vignjevic, Reveles & Campbell (2006)
 //   total-Lagrangian SPH; Ganzenmueller (2015) CMAME 286:87, hourglass control; SPHinXsys
 //   (Zhang et al. 2021) solid dynamics; Idelsohn et al. (2008) for the baffle data.
@@ -88,9 +88,10 @@ struct SolidOptions {
 class ElasticSolid {
  public:
   // spacing: target solid particle spacing (m), e.g. SolidDesc::spacing_ratio * l0. The lattice
-  // uses nx = round(width/spacing), ny = round(height/spacing) particles at cell centres, so
-  // dx = width/nx, dy = height/ny (close to spacing). Throws std::invalid_argument for bad material
-  // constants or a rectangle with fewer than 2 particles across either side.
+  // uses nx = round(width/spacing), ny = round(height/spacing) particles,
+  // cell sizes dx = width/nx, dy = height/ny (close to spacing; positions: see "Lattice" above).
+  // Throws std::invalid_argument for bad material constants or fewer than 3 particles across
+  // either side (with 2 across the bending stiffness is about 4x too high).
   ElasticSolid(const SolidDesc& desc, double spacing, const SolidOptions& options = {});
 
   // free particles (the ones exported to the fluid); columns of x(), v(), x0() in lattice order

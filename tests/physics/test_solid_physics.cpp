@@ -106,13 +106,17 @@ TEST_P(BaffleVibration, FirstModeFrequencyMatchesPlaneStrainBeam) {
 
 INSTANTIATE_TEST_SUITE_P(Resolutions, BaffleVibration,
                          ::testing::Values(VibrationCase{4.0e6, 0.25, 13.57},
-                                           VibrationCase{6.0e6, 0.25, 16.62}));
+                                           VibrationCase{6.0e6, 0.25, 16.62},
+                                           VibrationCase{4.0e6, 1.0 / 3, 13.57},
+                                           VibrationCase{6.0e6, 1.0 / 3, 16.62}));
 
 // VALIDATION 5: static deflection under a uniform pressure difference, 4.83 mm per 100 Pa.
 // The load dp on the left face is applied as the equivalent uniform body acceleration
 // dp / (rho t) (same resultant and same distribution along the beam); mass-proportional damping
 // near critical for the first mode brings the baffle to rest.
-TEST(SolidStatics, BaffleDeflectionUnderUniformPressure) {
+class BaffleStatics : public ::testing::TestWithParam<double> {};
+
+TEST_P(BaffleStatics, DeflectionUnderUniformPressure) {
   const SolidDesc d = baffle(4.0e6);
   const double L = d.rect.max.y() - d.rect.min.y(), t = d.rect.max.x() - d.rect.min.x();
   const double nu = d.poisson_ratio;
@@ -120,7 +124,7 @@ TEST(SolidStatics, BaffleDeflectionUnderUniformPressure) {
   const double D = d.youngs_modulus * t * t * t / (12 * (1 - nu * nu));
   const double delta_ref = dp * std::pow(L, 4) / (8 * D);
   EXPECT_NEAR(delta_ref / dp * 100, 4.83e-3, 0.01e-3);
-  ElasticSolid solid(d, 0.25 * 0.004);
+  ElasticSolid solid(d, GetParam() * 0.004);
   const double omega1 = 2 * kPi * beam_f1(d.youngs_modulus, nu, d.density, L, t);
   solid.set_damping(1.4 * omega1);  // zeta ~ 0.7 for mode 1
   Eigen::Matrix2Xd a = Eigen::Matrix2Xd::Zero(2, solid.size());
@@ -139,6 +143,8 @@ TEST(SolidStatics, BaffleDeflectionUnderUniformPressure) {
   EXPECT_LT(std::abs(delta - prev), 1e-3 * delta_ref);  // at rest
   EXPECT_NEAR(delta, delta_ref, 0.05 * delta_ref);
 }
+
+INSTANTIATE_TEST_SUITE_P(SpacingRatios, BaffleStatics, ::testing::Values(0.25, 1.0 / 3));
 
 // VALIDATION 7: oscillating plate of Gray, Monaghan & Swift (2001), period 0.2541 s within 3 %.
 TEST(SolidDynamics, GrayMonaghanSwiftOscillatingPlate) {

@@ -56,6 +56,8 @@ TEST(ElasticSolid, LatticeAndConstants) {
 
 TEST(ElasticSolid, RejectsRectangleTooSmallForSpacing) {
   EXPECT_THROW(ElasticSolid(baffle(), 0.004), std::invalid_argument);  // one particle across
+  EXPECT_THROW(ElasticSolid(baffle(), 0.002), std::invalid_argument);  // two: cannot bend
+  EXPECT_NO_THROW(ElasticSolid(baffle(), 0.004 / 3));
   SolidDesc bad = baffle();
   bad.poisson_ratio = 0.5;
   EXPECT_THROW(ElasticSolid(bad, 0.001), std::invalid_argument);
