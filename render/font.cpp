@@ -90,12 +90,6 @@ Font::Font(const std::string& ttf_path) : impl_(std::make_unique<Impl>()) {
 
 Font::~Font() = default;
 
-float Font::ascent(float size) const {
-  int asc = 0, desc = 0, gap = 0;
-  stbtt_GetFontVMetrics(&impl_->info, &asc, &desc, &gap);
-  return asc * impl_->scale(size);
-}
-
 float Font::measure(const std::string& text, float size) const {
   const float s = impl_->scale(size);
   const std::vector<int> cps = decode_utf8(text);

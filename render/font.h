@@ -24,8 +24,6 @@ class Font {
   // Draws UTF-8 text with its baseline at y; x is the left, centre or right end per align.
   void draw(Image& image, float x, float y, const std::string& text, float size, Rgb color,
             Align align = Align::Left) const;
-  // Ascent (above the baseline) in pixels at size, for vertical centring.
-  float ascent(float size) const;
 
  private:
   struct Impl;

@@ -258,8 +258,7 @@ struct FrameRenderer::Impl {
     canvas.text(W - 14 * s, 40 * s, "roll = " + fmt("%+.2f", snap.roll_deg) + "\u00b0", 28 * s,
                 pal.text, Align::Right);
     canvas.text(W - 250 * s, 40 * s, "t = " + fmt("%.3f", snap.t) + " s", 28 * s, pal.text, Align::Right);
-    const std::string view_note = std::string(set.frame == ViewFrame::Lab ? "lab frame" : "tank frame") +
-                                  ", colour: " + to_string(set.field);
+    const std::string view_note = std::string(to_string(set.frame)) + " frame, colour: " + to_string(set.field);
     canvas.text(view.x0 + 4 * s, view.y1 - 4 * s, view_note, 16 * s, Color{0.35f, 0.35f, 0.35f});
     canvas.rect(0, header_line(), W, header_line() + std::max(1.0f, s), Color{0.8f, 0.8f, 0.8f});
   }
@@ -313,8 +312,6 @@ const Image& FrameRenderer::render(const Snapshot& snap, const ProbeTable* probe
 
 Point FrameRenderer::to_pixel(double x, double y, double roll_deg) const { return impl_->to_pixel(x, y, roll_deg); }
 double FrameRenderer::scale() const { return impl_->scale; }
-const RenderSettings& FrameRenderer::settings() const { return impl_->set; }
 const Palette& FrameRenderer::palette() const { return impl_->pal; }
-Canvas& FrameRenderer::canvas() { return impl_->canvas; }
 
 }  // namespace slosh::render

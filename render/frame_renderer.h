@@ -67,9 +67,7 @@ class FrameRenderer {
   Point to_pixel(double x, double y, double roll_deg) const;
   // Pixels per metre of the scene view.
   double scale() const;
-  const RenderSettings& settings() const;
   const Palette& palette() const;
-  Canvas& canvas();
 
  private:
   struct Impl;
