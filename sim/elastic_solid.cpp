@@ -39,7 +39,7 @@ constexpr double kMinJ = 0.05;            // guard against inverted / collapsed 
 constexpr double kWeakIsotropy = 0.25;    // 4 det B / tr(B)^2 below this: weak particle
 constexpr int kMinBonds = 3;
 constexpr int kMinQuadraticBonds = 7;
-constexpr double kQuadraticRcond = 1e-3;  // smallest / largest singular value of the moment matrix
+constexpr double kQuadraticRcond = 1e-3;  // smallest / largest eigenvalue of the moment matrix
 
 }  // namespace
 

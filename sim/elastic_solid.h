@@ -97,7 +97,7 @@ class ElasticSolid {
   // free particles (the ones exported to the fluid); columns of x(), v(), x0() in lattice order
   // i = iy * nx + ix.
   Eigen::Index size() const { return n_; }
-  Eigen::Index clamp_size() const { return x_.cols() - n_; }  // fixed ghost particles
+  Eigen::Index clamp_size() const { return x_.cols() - n_; }  // clamp ghosts (never exported)
   Eigen::Ref<const Eigen::Matrix2Xd> x() const { return x_.leftCols(n_); }   // m
   Eigen::Ref<const Eigen::Matrix2Xd> v() const { return v_.leftCols(n_); }   // m/s
   Eigen::Ref<const Eigen::Matrix2Xd> x0() const { return X_.leftCols(n_); }  // m, reference
@@ -159,7 +159,7 @@ class ElasticSolid {
   void build_bonds();
   void update_correction();  // L_i, weak flags, gradient weights G_ij
   void build_mirror();
-  void compute_stress(const Eigen::Matrix2Xd& x) const;  // F_, PL_ for all particles
+  void compute_stress(const Eigen::Matrix2Xd& x) const;  // F_, P_ of the free particles
   void accumulate_forces(const Eigen::Matrix2Xd& x, Eigen::Matrix2Xd& acc) const;
   Eigen::Matrix2d compute_F(Eigen::Index i) const;
   Eigen::Matrix2d stress_P(const Eigen::Matrix2d& F) const;

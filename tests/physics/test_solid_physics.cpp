@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "elastic_solid.h"
@@ -108,7 +109,12 @@ INSTANTIATE_TEST_SUITE_P(Resolutions, BaffleVibration,
                          ::testing::Values(VibrationCase{4.0e6, 0.25, 13.57},
                                            VibrationCase{6.0e6, 0.25, 16.62},
                                            VibrationCase{4.0e6, 1.0 / 3, 13.57},
-                                           VibrationCase{6.0e6, 1.0 / 3, 16.62}));
+                                           VibrationCase{6.0e6, 1.0 / 3, 16.62}),
+                         [](const ::testing::TestParamInfo<VibrationCase>& pi) {
+                           return "E" + std::to_string(static_cast<int>(pi.param.E / 1e6)) +
+                                  "MPa_across" +
+                                  std::to_string(static_cast<int>(std::lround(1.0 / pi.param.ratio)));
+                         });
 
 // VALIDATION 5: static deflection under a uniform pressure difference, 4.83 mm per 100 Pa.
 // The load dp on the left face is applied as the equivalent uniform body acceleration
@@ -144,7 +150,10 @@ TEST_P(BaffleStatics, DeflectionUnderUniformPressure) {
   EXPECT_NEAR(delta, delta_ref, 0.05 * delta_ref);
 }
 
-INSTANTIATE_TEST_SUITE_P(SpacingRatios, BaffleStatics, ::testing::Values(0.25, 1.0 / 3));
+INSTANTIATE_TEST_SUITE_P(SpacingRatios, BaffleStatics, ::testing::Values(0.25, 1.0 / 3),
+                         [](const ::testing::TestParamInfo<double>& pi) {
+                           return "across" + std::to_string(static_cast<int>(std::lround(1.0 / pi.param)));
+                         });
 
 // VALIDATION 7: oscillating plate of Gray, Monaghan & Swift (2001), period 0.2541 s within 3 %.
 TEST(SolidDynamics, GrayMonaghanSwiftOscillatingPlate) {
