@@ -38,6 +38,7 @@ Eigen::Matrix2d inverse_transpose(const Eigen::Matrix2d& F, double J) {
 constexpr double kMinJ = 0.05;            // guard against inverted / collapsed particles
 constexpr double kWeakIsotropy = 0.25;    // 4 det B / tr(B)^2 below this: weak particle
 constexpr int kMinBonds = 3;
+constexpr Eigen::Index kParallelMin = 2000;  // particles; below this the loops run serially
 constexpr int kMinQuadraticBonds = 7;
 constexpr double kQuadraticRcond = 1e-3;  // smallest / largest eigenvalue of the moment matrix
 
@@ -347,8 +348,7 @@ Eigen::Matrix2d ElasticSolid::stress_P(const Eigen::Matrix2d& F) const {
 void ElasticSolid::compute_stress(const Eigen::Matrix2Xd& x) const {
   // Antisymmetric clamp: ghosts carry no stress (P stays 0); Fixed: they carry their own
   const Eigen::Index N = opt_.clamp_model == SolidOptions::ClampModel::Fixed ? x.cols() : n_;
-#pragma omp parallel for schedule(static) if (N > 2000)
-  for (Eigen::Index i = 0; i < N; ++i) {
+  auto body = [&](Eigen::Index i) {
     const std::size_t si = static_cast<std::size_t>(i);
     const int b0 = row_[si], b1 = row_[si + 1];
     const double xi = x(0, i), yi = x(1, i);
@@ -366,6 +366,12 @@ void ElasticSolid::compute_stress(const Eigen::Matrix2Xd& x) const {
     F << f00, f01, f10, f11;
     F_[si] = F;
     P_[si] = weak_[si] ? Eigen::Matrix2d::Zero() : stress_P(F);
+  };
+  if (N > kParallelMin) {
+#pragma omp parallel for schedule(static)
+    for (Eigen::Index i = 0; i < N; ++i) body(i);
+  } else {
+    for (Eigen::Index i = 0; i < N; ++i) body(i);
   }
 }
 
@@ -374,8 +380,7 @@ void ElasticSolid::accumulate_forces(const Eigen::Matrix2Xd& x, Eigen::Matrix2Xd
   const double inv_m = 1.0 / mass_;
   const Eigen::Index n = n_;
   const bool anti = opt_.clamp_model == SolidOptions::ClampModel::Antisymmetric;
-#pragma omp parallel for schedule(static) if (n > 2000)
-  for (Eigen::Index i = 0; i < n; ++i) {
+  auto body = [&](Eigen::Index i) {
     const std::size_t si = static_cast<std::size_t>(i);
     const int b0 = row_[si], b1 = row_[si + 1];
     const Eigen::Matrix2d& Pi = P_[si];
@@ -414,6 +419,14 @@ void ElasticSolid::accumulate_forces(const Eigen::Matrix2Xd& x, Eigen::Matrix2Xd
     }
     acc(0, i) = fx * inv_m;
     acc(1, i) = fy * inv_m;
+  };
+  // one gather per particle, no writes to neighbours: parallel where it pays (the baffle's few
+  // hundred particles run serially, a thread team costs more than the loop)
+  if (n > kParallelMin) {
+#pragma omp parallel for schedule(static)
+    for (Eigen::Index i = 0; i < n; ++i) body(i);
+  } else {
+    for (Eigen::Index i = 0; i < n; ++i) body(i);
   }
   if (anti) {
     // ghost g: f_g = -V sum_j P_j G_jg (its own P is 0); x_g = T(X_g) + sign (x_m - T(X_m)), so
