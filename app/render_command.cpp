@@ -1,4 +1,6 @@
 // The app side of rendering: JSON and terminal output live here so render/ stays free of both.
+// Compiled empty when the renderer is off (app/ builds every .cpp it holds).
+#if defined(SLOSH_WITH_RENDER)
 #include "render_command.h"
 
 #include <unistd.h>
@@ -146,3 +148,4 @@ int render_run(const std::string& run_dir, const RenderRequest& req) {
 }
 
 }  // namespace slosh
+#endif  // SLOSH_WITH_RENDER
