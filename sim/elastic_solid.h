@@ -67,7 +67,7 @@ enum class SolidGradient { Linear, Quadratic };
 
 struct SolidOptions {
   double re_factor = 2.1;   // kernel support radius / solid spacing
-  double cfl = 0.5;         // sub-step = cfl * min(dx, dy) / c_p (unstable above ~0.8)
+  double cfl = 0.4;         // sub-step = cfl * min(dx, dy) / c_p (measured limit 0.6-0.7)
   double hourglass = 0.05;  // alpha, dimensionless hourglass-control coefficient (0 = off)
   double damping = 0.0;     // 1/s, mass-proportional velocity damping (statics / tests; 0 = none)
   SolidMaterial material = SolidMaterial::NeoHookean;
