@@ -36,18 +36,27 @@ double divergence(const NeighbourList& nl, const std::vector<Kind>& kind,
 }
 
 Eigen::Vector2d pressure_gradient(const NeighbourList& nl, const std::vector<Kind>& kind,
-                                  const Eigen::VectorXd& p, int i, double n0) {
+                                  const Eigen::VectorXd& p, int i, double n0, bool corrected) {
   double p_min = p[i];
   for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb)
     if (kind[nb->j] != Kind::Dummy && nb->w > 0) p_min = std::min(p_min, p[nb->j]);
   Eigen::Vector2d sum(0, 0);
+  double cxx = 0, cxy = 0, cyy = 0;  // corrective matrix C = sum w r r^T / r^2
   for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
     if (kind[nb->j] == Kind::Dummy || nb->w == 0) continue;
     const double s = (p[nb->j] - p_min) / nb->r2 * nb->w;
     sum.x() += s * nb->dx;
     sum.y() += s * nb->dy;
+    const double c = nb->w / nb->r2;
+    cxx += c * nb->dx * nb->dx;
+    cxy += c * nb->dx * nb->dy;
+    cyy += c * nb->dy * nb->dy;
   }
-  return kDim / n0 * sum;
+  // on a full lattice C = (n0/d) I, the standard form; fall back to it when C is near singular
+  const double det = cxx * cyy - cxy * cxy;
+  const double full = n0 / kDim;
+  if (!corrected || !(det > kCorrectionMinDet * full * full)) return kDim / n0 * sum;
+  return Eigen::Vector2d(cyy * sum.x() - cxy * sum.y(), cxx * sum.y() - cxy * sum.x()) / det;
 }
 
 }  // namespace slosh

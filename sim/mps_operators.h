@@ -27,7 +27,14 @@ double divergence(const NeighbourList& nl, const std::vector<Kind>& kind,
 // Pressure gradient, Eq. 5 in the form of Koshizuka & Oka (1996): sum_j (p_j - p_min,i) instead of
 // (p_j + p_i). p_min is the lowest pressure among i and its neighbours; with it every pair repels,
 // which keeps the particle distribution stable, and a uniform p gives no force.
+// corrected: the normalisation d/n0 is replaced by the inverse of the corrective matrix
+// C_i = sum_j w_ij r_ij r_ij^T / r_ij^2 (Khayyer & Gotoh 2011; Duan et al.), which equals
+// (n0/d) I on a full lattice (so the two agree there) but keeps the gradient of a linear field
+// exact on a truncated neighbourhood: at the free surface (one-sided, p = 0 particles) the standard
+// form gives about half the gradient, and along a wall it couples the tangential slip of the fluid
+// to the wall lattice. Falls back to d/n0 where det C < kCorrectionMinDet (n0/d)^2 (splashes).
+constexpr double kCorrectionMinDet = 0.1;
 Eigen::Vector2d pressure_gradient(const NeighbourList& nl, const std::vector<Kind>& kind,
-                                  const Eigen::VectorXd& p, int i, double n0);
+                                  const Eigen::VectorXd& p, int i, double n0, bool corrected = false);
 
 }  // namespace slosh

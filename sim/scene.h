@@ -22,7 +22,7 @@ struct SolidDesc {
   double poisson_ratio = 0.49;
   std::vector<Side> clamp;         // sides held fixed to the tank
   std::optional<double> break_strain;  // (l - l0)/l0 at which a bond breaks; none = unbreakable
-  double spacing_ratio = 0.5;      // solid particle spacing / l0 (finer than the fluid's)
+  double spacing_ratio = 0.25;     // solid particle spacing / l0 (finer than the fluid's)
 };
 
 enum class TurbulenceModel { Laminar, Smagorinsky };
@@ -69,6 +69,7 @@ struct SceneDesc {
   PressureSource pressure_source = PressureSource::Density;
   double pressure_gamma = 0.01;  // Eq. 34 relaxation
   double pressure_relaxation = 0.2;  // Eq. 8 source scale (Koshizuka's sample code uses 0.2)
+  bool gradient_correction = false;  // pressure gradient with the corrective matrix (false: d/n0)
   PressureSolverKind pressure_solver = PressureSolverKind::Cholmod;
   double cg_tolerance = 1e-8;
   double collision_distance = 0.5;   // in units of l0 (Eqs. 28-31)

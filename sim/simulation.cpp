@@ -134,7 +134,9 @@ struct Simulation::Impl {
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < count; ++i) {
       if (!movable[i]) continue;
-      s.v.col(i) = v_star.col(i) - dt / sc.density * pressure_gradient(nl, s.kind, s.p, i, kc.n0);
+      s.v.col(i) = v_star.col(i) - dt / sc.density *
+                                       pressure_gradient(nl, s.kind, s.p, i, kc.n0,
+                                                         sc.gradient_correction);
       s.x.col(i) = x_old.col(i) + dt * s.v.col(i);
     }
   }
