@@ -22,7 +22,7 @@ struct SolidDesc {
   double poisson_ratio = 0.49;
   std::vector<Side> clamp;         // sides held fixed to the tank
   std::optional<double> break_strain;  // (l - l0)/l0 at which a bond breaks; none = unbreakable
-  double spacing_ratio = 0.5;      // solid particle spacing / l0 (finer than the fluid's)
+  double spacing_ratio = 0.25;     // solid particle spacing / l0 (finer than the fluid's)
 };
 
 enum class TurbulenceModel { Laminar, Smagorinsky };

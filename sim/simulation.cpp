@@ -5,12 +5,14 @@
 #include <string>
 
 #include "collision.h"
+#include "fsi_coupling.h"
 #include "kernel.h"
 #include "mps_operators.h"
 #include "neighbour_grid.h"
 #include "particle_setup.h"
 #include "pressure_poisson.h"
 #include "pressure_solver.h"
+#include "smagorinsky.h"
 #include "tank_motion.h"
 
 namespace slosh {
@@ -40,6 +42,9 @@ struct Simulation::Impl {
   NeighbourList nl;
   PpeSystem ppe;
   std::unique_ptr<PressureSolver> solver;
+  std::vector<SolidCoupling> solids;
+  Eigen::Matrix2Xd marker_grad;
+  SpsField sps;
   std::vector<char> movable;  // fluid particles: moved by the fluid equations
   Eigen::VectorXd mass;
   Eigen::Matrix2Xd x_old, v_star, scratch;
@@ -62,6 +67,14 @@ struct Simulation::Impl {
     movable.assign(static_cast<std::size_t>(count), 0);
     mass.setConstant(count, sc.density * sc.l0 * sc.l0);
     for (Eigen::Index i = 0; i < count; ++i) movable[i] = s.kind[i] == Kind::Fluid;
+    for (std::size_t k = 0; k < sc.solids.size(); ++k) {
+      try {
+        solids.emplace_back(sc.solids[k], sc.l0, layout.solid_markers[k], s);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("key \"solids." + std::to_string(k) + "\": " + e.what());
+      }
+      solids.back().place_markers(s);
+    }
     nl.build(s.x);
     number_density(nl, s.n);
     dt = choose_dt();
@@ -97,11 +110,16 @@ struct Simulation::Impl {
     StageClock clock(timings.explicit_forces);
     const int count = static_cast<int>(s.size());
     v_star = s.v;
+    const bool les = sc.turbulence == TurbulenceModel::Smagorinsky;
+    if (les)
+      smagorinsky_stress(nl, s.kind, s.v, kc.n0, sc.smagorinsky_cs,
+                         sc.filter_width_factor * sc.l0, sps);
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < count; ++i) {
       if (!movable[i]) continue;
-      const Eigen::Vector2d a = sc.viscosity * laplacian(nl, s.kind, s.v, i, kc_lap.lambda, kc_lap.n0) +
+      Eigen::Vector2d a = sc.viscosity * laplacian(nl, s.kind, s.v, i, kc_lap.lambda, kc_lap.n0) +
                                 motion.acceleration(t, s.x.col(i), s.v.col(i));
+      if (les) a += sps_force(nl, s.kind, sps, i, kc.n0);  // Eq. 27's F_sps
       v_star.col(i) = s.v.col(i) + dt * a;
     }
   }
@@ -173,6 +191,20 @@ struct Simulation::Impl {
            " m/s (try a smaller time.fixed_dt or time.courant)");
   }
 
+  // FSI step 2: the pressure force on the markers drives the solids, which sub-step with their
+  // elastic forces; the markers then take the solids' new positions and averaged velocities
+  void solid_stage() {
+    StageClock clock(timings.solid);
+    for (auto& c : solids) {
+      const auto& m = c.markers();
+      marker_grad.resize(2, static_cast<Eigen::Index>(m.size()));
+      for (std::size_t k = 0; k < m.size(); ++k)
+        marker_grad.col(static_cast<Eigen::Index>(k)) = pressure_gradient(nl, s.kind, s.p, m[k], kc.n0);
+      c.advance(t, dt, marker_grad, motion);
+      c.place_markers(s);
+    }
+  }
+
   // collision correction (Eqs. 28-31) on the predicted state, before the pressure sees it
   void collisions() {
     StageClock clock(timings.correction);
@@ -186,14 +218,15 @@ struct Simulation::Impl {
     build_neighbours(s.x);
     x_old = s.x;
     explicit_forces();
-    // predicted positions r* = r^n + dt v*
+    // predicted positions r* = r^n + dt v* (markers move with the solid's velocity)
     for (Eigen::Index i = 0; i < s.size(); ++i)
-      if (movable[i]) s.x.col(i) = x_old.col(i) + dt * v_star.col(i);
+      if (movable[i] || s.kind[i] == Kind::Solid) s.x.col(i) = x_old.col(i) + dt * v_star.col(i);
     build_neighbours(s.x);
     collisions();
     x_old = s.x - dt * v_star;  // the collision moved r*: keep r* = r^n + dt v*
     pressure_stage();
     correct_velocities();
+    solid_stage();
     keep_inside(s.x, s.v);
     t += dt;
     ++steps;
@@ -222,8 +255,8 @@ ParticleCounts Simulation::counts() const {
     if (k == Kind::Fluid) ++c.fluid;
     if (k == Kind::Wall) ++c.wall;
     if (k == Kind::Dummy) ++c.dummy;
-    if (k == Kind::Solid) ++c.solid;
   }
+  for (const auto& s : impl_->solids) c.solid += s.solid().size();
   return c;
 }
 
@@ -232,10 +265,49 @@ Probes Simulation::probes() const {
   ProbeSettings ps{im.sc.l0, im.sc.density, im.kc.n0, im.sc.pressure_sensor_y, im.sc.dam_break_front};
   Probes p = measure_fluid_probes(im.s, im.layout, ps);
   p.t = im.t;
+  if (!im.solids.empty()) {
+    const ElasticSolid& first = im.solids.front().solid();
+    const Eigen::Vector2d d = first.tip_position() - first.tip_rest_position();
+    p.tip_dx = d.x();
+    p.tip_dy = d.y();
+  }
+  for (const auto& c : im.solids) p.broken_bonds += c.solid().broken_bonds();
   p.roll_deg = roll_deg();
   return p;
 }
 
-Snapshot Simulation::snapshot() const { return {impl_->t, roll_deg(), impl_->s}; }
+Snapshot Simulation::snapshot() const {
+  const auto& im = *impl_;
+  Snapshot snap{im.t, roll_deg(), {}};
+  Eigen::Index count = 0;
+  for (auto k : im.s.kind) count += k != Kind::Solid;
+  for (const auto& c : im.solids) count += c.solid().size();
+  ParticleState& out = snap.state;
+  out.resize(count);
+  Eigen::Index o = 0;
+  for (Eigen::Index i = 0; i < im.s.size(); ++i) {
+    if (im.s.kind[i] == Kind::Solid) continue;  // markers: the solids are drawn at their own size
+    out.x.col(o) = im.s.x.col(i);
+    out.v.col(o) = im.s.v.col(i);
+    out.p[o] = im.s.p[i];
+    out.n[o] = im.s.n[i];
+    out.kind[o] = im.s.kind[i];
+    out.spacing[o] = im.s.spacing[i];
+    ++o;
+  }
+  for (const auto& c : im.solids) {
+    const ElasticSolid& b = c.solid();
+    const Eigen::VectorXd vm = b.von_mises();
+    for (Eigen::Index k = 0; k < b.size(); ++k, ++o) {
+      out.x.col(o) = b.x().col(k);
+      out.v.col(o) = b.v().col(k);
+      out.kind[o] = Kind::Solid;
+      out.spacing[o] = b.spacing();
+      out.stress[o] = vm[k];
+      out.broken[o] = b.broken_per_particle()[k];
+    }
+  }
+  return snap;
+}
 
 }  // namespace slosh

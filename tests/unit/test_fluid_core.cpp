@@ -13,6 +13,7 @@
 #include "particle_setup.h"
 #include "pressure_poisson.h"
 #include "pressure_solver.h"
+#include "smagorinsky.h"
 #include "tank_motion.h"
 
 namespace slosh {
@@ -258,6 +259,39 @@ TEST(ParticleSetup, WallsDummiesAndImpossibleGeometry) {
   EXPECT_NEAR(layout.still_level, 0.04, 1e-12);
   sc.fluid_blocks[0].max = Eigen::Vector2d(0.09, 0.04);
   EXPECT_THROW(build_particles(sc, layout), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace slosh
+
+namespace slosh {
+namespace {
+
+// Smagorinsky: for a linear shear u = g y the eddy viscosity is (Cs Delta)^2 |S| = (Cs Delta)^2 g
+TEST(Smagorinsky, EddyViscosityOfLinearShear) {
+  const Lattice l = make_lattice(5);
+  const NeighbourList nl = list_for(l.x, 2.1 * kL0, 3.1 * kL0);
+  const double n0 = reference_constants(kL0, 2.1 * kL0).n0;
+  const double shear = 3.0, cs = 0.12, delta = kL0;
+  Eigen::Matrix2Xd v(2, l.x.cols());
+  for (Eigen::Index i = 0; i < l.x.cols(); ++i) v.col(i) = Eigen::Vector2d(shear * l.x(1, i), 0);
+  SpsField f;
+  smagorinsky_stress(nl, l.kind, v, n0, cs, delta, f);
+  const double expected = cs * delta * cs * delta * shear;
+  EXPECT_NEAR(f.nu_t[l.centre] / expected, 1.0, 0.05);
+  EXPECT_NEAR(f.tau(1, l.centre), expected * shear, 0.05 * expected * shear);  // 2 nu_t S_xy
+  // a uniform stress field has no divergence: no force in the interior
+  EXPECT_NEAR(sps_force(nl, l.kind, f, l.centre, n0).norm(), 0.0, 1e-9);
+}
+
+TEST(Smagorinsky, ZeroConstantGivesNoStress) {
+  const Lattice l = make_lattice(3);
+  const NeighbourList nl = list_for(l.x, 2.1 * kL0, 3.1 * kL0);
+  Eigen::Matrix2Xd v = Eigen::Matrix2Xd::Random(2, l.x.cols());
+  SpsField f;
+  smagorinsky_stress(nl, l.kind, v, 6.5, 0.0, kL0, f);
+  EXPECT_EQ(f.nu_t.cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(sps_force(nl, l.kind, f, l.centre, 6.5).norm(), 0.0);
 }
 
 }  // namespace
