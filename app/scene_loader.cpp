@@ -196,6 +196,8 @@ std::vector<KeySpec> make_schema() {
     k.lo = gt(0);
     k.hi = le(1);
   }
+  add("pressure.gradient_correction", KeyType::Bool, d.gradient_correction, "",
+      "pressure gradient with the corrective matrix (false: the plain MPS gradient, Eq. 5)");
   add("pressure.solver", KeyType::String, "cholmod", "",
       "\"cholmod\" (sparse Cholesky) or \"cg\" (preconditioned conjugate gradients)")
       .choices = {"cholmod", "cg"};
@@ -752,6 +754,7 @@ SceneDesc to_scene_desc(const json& r) {
       r["pressure"]["source"] == "mixed" ? PressureSource::Mixed : PressureSource::Density;
   d.pressure_gamma = r["pressure"]["gamma"];
   d.pressure_relaxation = r["pressure"]["relaxation"];
+  d.gradient_correction = r["pressure"]["gradient_correction"];
   d.pressure_solver =
       r["pressure"]["solver"] == "cg" ? PressureSolverKind::Cg : PressureSolverKind::Cholmod;
   d.cg_tolerance = r["pressure"]["cg_tolerance"];

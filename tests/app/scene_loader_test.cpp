@@ -125,6 +125,7 @@ TEST_F(Loader, DefaultsFilledAndConsistentWithSceneDesc) {
   EXPECT_EQ(d.pressure_source, def.pressure_source);
   EXPECT_EQ(d.pressure_gamma, def.pressure_gamma);
   EXPECT_EQ(d.pressure_relaxation, def.pressure_relaxation);
+  EXPECT_EQ(d.gradient_correction, def.gradient_correction);
   EXPECT_EQ(d.pressure_solver, def.pressure_solver);
   EXPECT_EQ(d.cg_tolerance, def.cg_tolerance);
   EXPECT_EQ(d.collision_distance, def.collision_distance);
