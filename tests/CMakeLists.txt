@@ -11,6 +11,7 @@ function(slosh_test_folder folder)
   set(target slosh_${folder}_tests)
   add_executable(${target} ${sources})
   target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest_main slosh_warnings)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE
     SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SLOSH_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     SLOSH_BINARY="$<TARGET_FILE:slosh>")

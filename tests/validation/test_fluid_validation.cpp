@@ -1,5 +1,10 @@
-// Physics of the fluid on real runs, against VALIDATION.md 1-3: hydrostatic pressure, the
-// Koshizuka-Oka dam break, and the free-decay period of the first sloshing mode.
+// Fluid validation against VALIDATION.md 1-3 (label `validation`, not in the default run):
+// hydrostatic pressure, the Koshizuka-Oka dam-break front, the free-decay period of mode 1.
+// Known to fail at present (measured 2026-12-14, l0 = 4 mm, L/40 for the dam break): pressure
+// +1.5 to +3.0 % above hydrostatic (the shallow bins fail), the front 9-19 % ahead of the
+// experiment from t* = 0.77 on, the free-decay period 8.7 % short of linear theory. The still tank
+// also grows spurious surface waves, traced to the lattice repulsion of the p_min pressure
+// gradient (see the issue notes).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,20 +14,10 @@
 #include <vector>
 
 #include "simulation.h"
+#include "test_scenes.h"
 
 namespace slosh {
 namespace {
-
-SceneDesc oil_tank() {
-  SceneDesc sc;
-  sc.name = "test_oil_tank";
-  sc.tank_width = 0.609;
-  sc.tank_height = 0.345;
-  sc.density = 917;
-  sc.viscosity = 5.0e-5;
-  sc.fluid_blocks.push_back({{0, 0}, {0.609, 0.115}});
-  return sc;
-}
 
 bool all_fluid_inside(const Simulation& sim, double w, double h) {
   const ParticleState& s = sim.state();
@@ -78,6 +73,7 @@ TEST(FluidPhysics, HydrostaticPressureWithinTwoPercent) {
   EXPECT_LT(max_wave, 3 * sc.l0) << "the free surface should stay flat";
   EXPECT_EQ(sim.wall_crossings(), 0);
 }
+
 
 std::vector<std::pair<double, double>> read_reference(const std::string& path) {
   std::ifstream in(path);
