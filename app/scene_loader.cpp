@@ -198,8 +198,10 @@ std::vector<KeySpec> make_schema() {
   }
   add("pressure.gradient_correction", KeyType::Bool, d.gradient_correction, "",
       "pressure gradient with the corrective matrix (false: the plain MPS gradient, Eq. 5)");
-  add("pressure.solver", KeyType::String, "cholmod", "",
-      "\"cholmod\" (sparse Cholesky) or \"cg\" (preconditioned conjugate gradients)")
+  add("pressure.solver", KeyType::String,
+      d.pressure_solver == PressureSolverKind::Cg ? "cg" : "cholmod", "",
+      "\"cg\" (incomplete-Cholesky preconditioned CG, warm-started) or \"cholmod\" (sparse "
+      "Cholesky)")
       .choices = {"cholmod", "cg"};
   add("pressure.cg_tolerance", KeyType::Number, d.cg_tolerance, "",
       "cg: relative residual tolerance")

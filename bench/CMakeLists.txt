@@ -2,3 +2,7 @@
 add_executable(slosh_render_bench render_bench.cpp)
 target_link_libraries(slosh_render_bench PRIVATE slosh::render slosh_warnings)
 target_compile_definitions(slosh_render_bench PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(slosh_ppe_bench ppe_bench.cpp)
+target_link_libraries(slosh_ppe_bench PRIVATE slosh::sim slosh_warnings)
+target_compile_definitions(slosh_ppe_bench PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -70,7 +70,7 @@ struct SceneDesc {
   double pressure_gamma = 0.01;  // Eq. 34 relaxation
   double pressure_relaxation = 0.2;  // Eq. 8 source scale (Koshizuka's sample code uses 0.2)
   bool gradient_correction = false;  // pressure gradient with the corrective matrix (false: d/n0)
-  PressureSolverKind pressure_solver = PressureSolverKind::Cholmod;
+  PressureSolverKind pressure_solver = PressureSolverKind::Cg;  // ICCG: 2-3x faster here (BENCHMARKS.md)
   double cg_tolerance = 1e-8;
   double collision_distance = 0.5;   // in units of l0 (Eqs. 28-31)
   double collision_restitution = 0.2;

@@ -1,0 +1,107 @@
+// Pressure-solve benchmark: the PPE of the still oil tank (0.609 x 0.115 m of oil) at two
+// spacings, solved by CHOLMOD and by ICCG in the same run; writes its table into BENCHMARKS.md
+// between the ppe-bench markers. Usage: slosh_ppe_bench [--repeat N] [--no-write]
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "kernel.h"
+#include "mps_operators.h"
+#include "neighbour_grid.h"
+#include "particle_setup.h"
+#include "pressure_poisson.h"
+#include "pressure_solver.h"
+
+namespace {
+
+using namespace slosh;
+
+struct Row {
+  double l0;
+  long unknowns, nonzeros;
+  double cholmod_ms, cg_ms;
+  int cg_iterations;
+  double rel_diff;
+};
+
+Row measure(double l0, int repeat) {
+  SceneDesc sc;
+  sc.l0 = l0;
+  sc.fluid_blocks.push_back({{0, 0}, {0.609, 0.115}});
+  TankLayout layout;
+  ParticleState s = build_particles(sc, layout);
+  for (Eigen::Index i = 0; i < s.size(); ++i)  // a small compression, as after a gravity step
+    if (s.kind[i] == Kind::Fluid) s.x(1, i) *= 0.999;
+  const KernelConstants k = reference_constants(l0, 2.1 * l0), kl = reference_constants(l0, 3.1 * l0);
+  NeighbourList nl;
+  nl.set_box(Eigen::Vector2d(-0.02, -0.02), Eigen::Vector2d(0.63, 0.37), k.re, kl.re);
+  nl.build(s.x);
+  number_density(nl, s.n);
+  PpeSettings set;
+  set.density = 917;
+  set.n0 = k.n0;
+  set.n0_lap = kl.n0;
+  set.lambda = kl.lambda;
+  PpeSystem sys;
+  assemble_ppe(nl, s, s.v, set, sys);
+  auto chol = make_pressure_solver(PressureSolverKind::Cholmod, 1e-8);
+  auto cg = make_pressure_solver(PressureSolverKind::Cg, 1e-8);
+  Eigen::VectorXd p_chol = Eigen::VectorXd::Zero(s.size()), p_cg = p_chol;
+  auto time_ms = [&](PressureSolver& solver, Eigen::VectorXd& p) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeat; ++r) {
+      p.setZero();  // cold start: the warm start of a run only helps CG
+      solve_ppe(sys, solver, p);
+    }
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
+           repeat;
+  };
+  Row row{l0, sys.A.rows(), sys.A.nonZeros(), 0, 0, 0, 0};
+  row.cholmod_ms = time_ms(*chol, p_chol);
+  row.cg_ms = time_ms(*cg, p_cg);
+  row.cg_iterations = cg->last_iterations();
+  row.rel_diff = (p_chol - p_cg).norm() / p_chol.norm();
+  return row;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeat = 5;
+  bool write = true;
+  for (int a = 1; a < argc; ++a) {
+    if (!std::strcmp(argv[a], "--repeat") && a + 1 < argc) repeat = std::atoi(argv[++a]);
+    if (!std::strcmp(argv[a], "--no-write")) write = false;
+  }
+  std::ostringstream table;
+  table << "<!-- ppe-bench:begin -->\n"
+        << "Rows written by bench/ppe_bench.cpp (`build/bench/slosh_ppe_bench --repeat " << repeat
+        << "`): one cold solve of the still oil tank's PPE (0.1 % compression), mean of the repeats,\n"
+        << "assembly excluded; ICCG to a relative residual of 1e-8. Both solvers in one run.\n\n"
+        << "| l0 (mm) | unknowns | nonzeros | CHOLMOD ms | ICCG ms | ICCG iterations | CG / CHOLMOD time | |p_cg - p_chol| / |p_chol| |\n"
+        << "|---|---|---|---|---|---|---|---|\n";
+  for (double l0 : {0.004, 0.002}) {
+    const Row r = measure(l0, repeat);
+    char line[256];
+    std::snprintf(line, sizeof line, "| %.0f | %ld | %ld | %.1f | %.1f | %d | %.2f | %.1e |\n",
+                  1e3 * r.l0, r.unknowns, r.nonzeros, r.cholmod_ms, r.cg_ms, r.cg_iterations,
+                  r.cg_ms / r.cholmod_ms, r.rel_diff);
+    std::fputs(line, stdout);
+    table << line;
+  }
+  table << "<!-- ppe-bench:end -->";
+  if (!write) return 0;
+  const std::string path = std::string(SLOSH_SOURCE_DIR) + "/BENCHMARKS.md";
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto b = text.find("<!-- ppe-bench:begin -->"), e = text.find("<!-- ppe-bench:end -->");
+  if (b != std::string::npos && e != std::string::npos)
+    text.replace(b, e + std::strlen("<!-- ppe-bench:end -->") - b, table.str());
+  else
+    text += "\n## Pressure solve (sim/pressure_solver.*)\n\n" + table.str() + "\n";
+  std::ofstream(path) << text;
+  return 0;
+}
