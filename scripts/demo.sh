@@ -3,15 +3,15 @@
 # Extra arguments go to `slosh run`, e.g. `bash scripts/demo.sh --set time.end=3`.
 set -euo pipefail
 
-SCENE="scenes/baffle_les.json"     # the default demo (README.md)
-FALLBACK="scenes/base_tank.json"   # if the baffle scene is missing from this checkout
+# The default demo (README.md). The baffle scenes (scenes/baffle_*.json) are not stable yet: the
+# fluid-solid coupling blows up after about 0.4 s, so the demo is the paper's tank without a baffle.
+SCENE="scenes/no_baffle.json"
 
 cd "$(dirname "$0")/.."
 BUILD="${BUILD_DIR:-build}"   # build directory (override with BUILD_DIR=...)
 bash scripts/install-deps.sh
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD" -j2
-[ -f "$SCENE" ] || SCENE="$FALLBACK"
 "$BUILD/slosh" run "$SCENE" "$@"
 name="$(basename "$SCENE" .json)"
 echo "demo: the video is out/$name/video.mp4, probe plots in out/$name/plots/ (unless --out was given)"
