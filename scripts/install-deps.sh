@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libosmesa6-dev
           libglm-dev libstb-dev ffmpeg nlohmann-json3-dev libcli11-dev libgtest-dev
-          fonts-dejavu-core git)
+          fonts-dejavu-core zlib1g-dev git)
 
 missing=()
 for p in "${PACKAGES[@]}"; do
