@@ -176,7 +176,8 @@ std::vector<KeySpec> make_schema() {
   }
 
   add("turbulence", KeyType::Section, json::object(), "", "sub-particle-scale turbulence (LES)");
-  add("turbulence.model", KeyType::String, "laminar", "",
+  add("turbulence.model", KeyType::String,
+      d.turbulence == TurbulenceModel::Smagorinsky ? "smagorinsky" : "laminar", "",
       "\"laminar\" (MPS-VL) or \"smagorinsky\" (LES, Eqs. 25-27)")
       .choices = {"laminar", "smagorinsky"};
   add("turbulence.cs", KeyType::Number, d.smagorinsky_cs, "", "Smagorinsky constant Cs").lo = ge(0);
@@ -185,7 +186,8 @@ std::vector<KeySpec> make_schema() {
       .lo = gt(0);
 
   add("pressure", KeyType::Section, json::object(), "", "pressure Poisson equation");
-  add("pressure.source", KeyType::String, "density", "",
+  add("pressure.source", KeyType::String,
+      d.pressure_source == PressureSource::Mixed ? "mixed" : "density", "",
       "PPE source: \"density\" (Eq. 8) or \"mixed\" (divergence + density, Eq. 34)")
       .choices = {"density", "mixed"};
   add("pressure.gamma", KeyType::Number, d.pressure_gamma, "", "Eq. 34 relaxation gamma").lo =
