@@ -174,6 +174,9 @@ std::vector<KeySpec> make_schema() {
     k.lo = gt(0);
     k.hi = le(1);
   }
+  add("solids[].damping", KeyType::Number, sd.damping, "1/s",
+      "mass-proportional velocity damping of the solid (stabilises the coupling; 0 = none)")
+      .lo = ge(0);
 
   add("turbulence", KeyType::Section, json::object(), "", "sub-particle-scale turbulence (LES)");
   add("turbulence.model", KeyType::String,
@@ -747,6 +750,7 @@ SceneDesc to_scene_desc(const json& r) {
     }
     if (!s["break_strain"].is_null()) sd.break_strain = s["break_strain"].get<double>();
     sd.spacing_ratio = s["spacing_ratio"];
+    sd.damping = s["damping"];
     d.solids.push_back(sd);
   }
 

@@ -39,6 +39,7 @@ SolidCoupling::SolidCoupling(const SolidDesc& desc, double l0, std::vector<int> 
     }
     off_.push_back(static_cast<int>(idx_.size()));
   }
+  solid_.set_damping(desc.damping);
   v_avg_.setZero(2, solid_.size());
   a_ext_.setZero(2, solid_.size());
   force_.setZero(2, solid_.size());

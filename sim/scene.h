@@ -23,6 +23,7 @@ struct SolidDesc {
   std::vector<Side> clamp;         // sides held fixed to the tank
   std::optional<double> break_strain;  // (l - l0)/l0 at which a bond breaks; none = unbreakable
   double spacing_ratio = 0.25;     // solid particle spacing / l0 (finer than the fluid's)
+  double damping = 0.0;            // 1/s, mass-proportional velocity damping of the solid
 };
 
 enum class TurbulenceModel { Laminar, Smagorinsky };
