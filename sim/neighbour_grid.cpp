@@ -35,10 +35,8 @@ void NeighbourList::build(const Eigen::Matrix2Xd& x) {
   }
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   cell_items_.resize(count_p);
-  {
-    std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (int i = 0; i < count_p; ++i) cell_items_[fill[particle_cell_[i]]++] = i;
-  }
+  cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (int i = 0; i < count_p; ++i) cell_items_[cell_fill_[particle_cell_[i]]++] = i;
 
   // two passes (count, then fill) so the CSR arrays are written without locks
   offsets_.assign(count_p + 1, 0);

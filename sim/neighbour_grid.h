@@ -33,7 +33,7 @@ class NeighbourList {
   Eigen::Vector2d lo_{0, 0};
   double re_ = 0, re_lap_ = 0, inv_cell_ = 0;
   int nx_ = 0, ny_ = 0;
-  std::vector<int> cell_start_, cell_items_, particle_cell_;
+  std::vector<int> cell_start_, cell_fill_, cell_items_, particle_cell_;
   std::vector<int> offsets_;
   std::vector<Neighbour> entries_;
 };

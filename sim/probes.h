@@ -1,7 +1,11 @@
 // Probe values of one output row (probes.csv), tank frame, SI units.
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
+
+#include "particle_setup.h"
+#include "particles.h"
 
 namespace slosh {
 
@@ -15,15 +19,6 @@ struct Probes {
   double kinetic_energy = 0;         // J per metre of tank depth (2D)
   std::optional<double> front_x;     // m, dam-break leading edge from the left wall
 };
-
-}  // namespace slosh
-
-#include <Eigen/Core>
-
-#include "particle_setup.h"
-#include "particles.h"
-
-namespace slosh {
 
 struct ProbeSettings {
   double l0 = 0.004, density = 1000, n0 = 1;

@@ -105,7 +105,7 @@ struct Simulation::Impl {
     }
   }
 
-  // explicit stage (Eq. 27 without F_sps): viscosity and body forces in the tank frame
+  // explicit stage (Eq. 27): viscosity, SPS stress (LES) and body forces in the tank frame
   void explicit_forces() {
     StageClock clock(timings.explicit_forces);
     const int count = static_cast<int>(s.size());
@@ -199,7 +199,8 @@ struct Simulation::Impl {
       const auto& m = c.markers();
       marker_grad.resize(2, static_cast<Eigen::Index>(m.size()));
       for (std::size_t k = 0; k < m.size(); ++k)
-        marker_grad.col(static_cast<Eigen::Index>(k)) = pressure_gradient(nl, s.kind, s.p, m[k], kc.n0);
+        marker_grad.col(static_cast<Eigen::Index>(k)) = pressure_gradient(nl, s.kind, s.p, m[k], kc.n0,
+                                                                  sc.gradient_correction);
       c.advance(t, dt, marker_grad, motion);
       c.place_markers(s);
     }
@@ -216,14 +217,13 @@ struct Simulation::Impl {
 
   void step() {
     build_neighbours(s.x);
-    x_old = s.x;
     explicit_forces();
     // predicted positions r* = r^n + dt v* (markers move with the solid's velocity)
     for (Eigen::Index i = 0; i < s.size(); ++i)
-      if (movable[i] || s.kind[i] == Kind::Solid) s.x.col(i) = x_old.col(i) + dt * v_star.col(i);
+      if (movable[i] || s.kind[i] == Kind::Solid) s.x.col(i) += dt * v_star.col(i);
     build_neighbours(s.x);
     collisions();
-    x_old = s.x - dt * v_star;  // the collision moved r*: keep r* = r^n + dt v*
+    x_old = s.x - dt * v_star;  // r^n consistent with the collision-corrected r* and v*
     pressure_stage();
     correct_velocities();
     solid_stage();

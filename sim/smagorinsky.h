@@ -21,7 +21,7 @@ struct SpsField {
   Eigen::Matrix3Xd tau;  // m^2/s^2, (tau_xx, tau_xy, tau_yy) per particle
 };
 
-// nu_t and tau for every non-dummy particle; `active` selects where |S| is evaluated (others 0).
+// nu_t and tau for every non-dummy particle (dummies get 0).
 void smagorinsky_stress(const NeighbourList& nl, const std::vector<Kind>& kind,
                         const Eigen::Matrix2Xd& v, double n0, double cs, double delta,
                         SpsField& out);
