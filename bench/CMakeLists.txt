@@ -8,5 +8,6 @@ target_link_libraries(slosh_ppe_bench PRIVATE slosh::sim slosh_warnings)
 target_compile_definitions(slosh_ppe_bench PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(slosh_validation_table validation_table.cpp)
-target_link_libraries(slosh_validation_table PRIVATE slosh_app_lib slosh_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(slosh_validation_table PRIVATE slosh_app_lib slosh_warnings Threads::Threads)
 target_compile_definitions(slosh_validation_table PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

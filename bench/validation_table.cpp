@@ -2,7 +2,7 @@
 // VALIDATION.md at the repository root (between <!-- study-NAME:begin/end --> markers) as soon as
 // it finishes, with the command that made it. Long: minutes per run at l0 = 4 mm.
 //   slosh_validation_table --study baffle|les|ppe|convergence|damage|all [--end S] [--start S]
-//                          [--dt LIST] [--l0 LIST] [--threads N] [--out FILE]
+//                          [--dt LIST] [--l0 LIST] [--jobs N] [--threads N] [--out FILE]
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -10,12 +10,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <ctime>
 #include <functional>
 #include <iostream>
+#include <mutex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "markdown_section.h"
@@ -33,6 +37,7 @@ struct Options {
   double ppe_dt = 2e-4, ppe_end = 1.0;  // s: the fixed-step pair of the ppe study
   std::vector<std::string> dts{"adaptive", "5e-4", "2.5e-4"};
   std::vector<double> l0s{0.004, 0.002};
+  int jobs = 1;  // convergence: runs at a time
   std::string out = std::string(SLOSH_SOURCE_DIR) + "/VALIDATION.md";
   std::string command;
 };
@@ -70,7 +75,7 @@ std::string header(const Options& o, const std::string& what, double start) {
   char date[32];
   std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
   std::ostringstream s;
-  s << what << "\n\nMade by `" << o.command << "` on " << date << ", " << omp_get_max_threads()
+  s << what << "\n\nMade by `" << o.command << "` on " << date << ", " << (o.jobs > 1 ? 1 : omp_get_max_threads())
     << " OpenMP threads; runs of " << o.end << " s";
   if (start >= 0)
     s << ", measures from t = " << start
@@ -191,52 +196,115 @@ void ppe_study(const Options& o) {
   write(o, "ppe", "## Original against improved PPE (VALIDATION.md 12)", s.str());
 }
 
+// Runs the scene runs `jobs` at a time (one OpenMP thread each when more than one), starting them
+// in the order `start` (the longest first keeps both cores busy to the end), and calls done(k, run)
+// in order of k as soon as runs 0..k have all finished, so a partial table survives.
+std::vector<StudyRun> run_concurrently(
+    const std::vector<std::pair<std::string, std::vector<std::string>>>& runs,
+    const std::vector<std::size_t>& start, const Options& o,
+    const std::function<void(std::size_t, const StudyRun&)>& done) {
+  std::vector<StudyRun> out(runs.size());
+  std::vector<char> finished(runs.size(), 0);
+  std::mutex m;
+  std::size_t next = 0, reported = 0;
+  std::exception_ptr error;
+  auto worker = [&]() {
+    if (o.jobs > 1) omp_set_num_threads(1);
+    for (;;) {
+      std::size_t k;
+      {
+        std::lock_guard<std::mutex> lock(m);
+        if (next == runs.size()) return;
+        k = start[next++];
+      }
+      StudyRun r;
+      try {
+        r = run(runs[k].first, runs[k].second, o);
+      } catch (...) {  // a bad override: stop handing out runs, rethrow after the join
+        std::lock_guard<std::mutex> lock(m);
+        if (!error) error = std::current_exception();
+        next = runs.size();
+        return;
+      }
+      std::lock_guard<std::mutex> lock(m);
+      out[k] = std::move(r);
+      finished[k] = 1;
+      while (reported < runs.size() && finished[reported]) {
+        done(reported, out[reported]);
+        ++reported;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::max(1, o.jobs); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  return out;
+}
+
 void convergence_study(const Options& o) {
-  std::ostringstream s;
-  s << header(
-      o,
-      "VALIDATION.md 10: baffle_les at several time steps (l0 = 4 mm) and spacings (adaptive "
-      "step). The paper's 2e-5 to 4e-5 s take ~100k steps for 3 s, hours here; the steps below "
-      "bracket the adaptive one instead.",
-      o.start);
-  s << kRowHead;
-  double ref_amp = 0;
-  std::vector<double> amps;
+  const std::string heading = "## Convergence (VALIDATION.md 10)";
+  const double scene_l0 = slosh::app::load_scene(scene("baffle_les.json")).desc.l0;
+  std::vector<std::pair<std::string, std::vector<std::string>>> runs;
+  std::vector<std::string> names;
+  std::vector<double> cost;  // rough: steps x particles, against the adaptive run (~1 ms)
   for (const auto& dt : o.dts) {
     std::vector<std::string> sets;
     if (dt != "adaptive") sets.push_back("time.fixed_dt=" + dt);
-    const StudyRun r = run("baffle_les.json", sets, o);
-    const StudyMeasures m = measure(r, o.start);
-    s << row("dt = " + dt + (dt == "adaptive" ? "" : " s") + ", l0 = 4 mm", r, m);
-    amps.push_back(m.tip_amplitude);
-    write(o, "convergence", "## Convergence (VALIDATION.md 10)", s.str() + "\n(running)\n");
+    cost.push_back(dt == "adaptive" ? 1.0 : 1e-3 / std::stod(dt));
+    runs.push_back({"baffle_les.json", sets});
+    names.push_back("dt = " + dt + (dt == "adaptive" ? "" : " s") + ", l0 = " +
+                    fmt("%g", 1e3 * scene_l0) + " mm");
   }
-  ref_amp = amps.empty() ? 0 : amps.back();
-  std::vector<double> l0_amps;
-  const double scene_l0 = slosh::app::load_scene(scene("baffle_les.json")).desc.l0;
+  // spacings at the adaptive step; the scene's own spacing is the dt = adaptive run above
+  const bool has_adaptive = std::find(o.dts.begin(), o.dts.end(), "adaptive") != o.dts.end();
+  std::vector<std::size_t> l0_rows;
   for (double l0 : o.l0s) {
-    const auto adaptive = std::find(o.dts.begin(), o.dts.end(), "adaptive");
-    if (l0 == scene_l0 && adaptive != o.dts.end()) {  // the same run as dt = adaptive above
-      l0_amps.push_back(amps[static_cast<std::size_t>(adaptive - o.dts.begin())]);
+    if (l0 == scene_l0 && has_adaptive) {
+      l0_rows.push_back(static_cast<std::size_t>(
+          std::find(o.dts.begin(), o.dts.end(), "adaptive") - o.dts.begin()));
       continue;
     }
-    const StudyRun r = run("baffle_les.json", {"resolution.l0=" + fmt("%g", l0)}, o);
-    const StudyMeasures m = measure(r, o.start);
-    s << row("l0 = " + fmt("%g", 1e3 * l0) + " mm", r, m);
-    l0_amps.push_back(m.tip_amplitude);
-    write(o, "convergence", "## Convergence (VALIDATION.md 10)", s.str() + "\n(running)\n");
+    l0_rows.push_back(runs.size());
+    cost.push_back(std::pow(scene_l0 / l0, 3));
+    runs.push_back({"baffle_les.json", {"resolution.l0=" + fmt("%g", l0)}});
+    names.push_back("l0 = " + fmt("%g", 1e3 * l0) + " mm");
   }
-  s << "\nTip amplitude change against the finest step: ";
-  for (std::size_t k = 0; k < amps.size(); ++k)
-    s << o.dts[k] << " " << fmt("%+.1f", change(amps[k], ref_amp)) << " %"
-      << (k + 1 < amps.size() ? ", " : "");
-  if (l0_amps.size() >= 2)
+  std::ostringstream s;
+  s << header(o,
+              "VALIDATION.md 10: baffle_les at several time steps (l0 = " +
+                  fmt("%g", 1e3 * scene_l0) +
+                  " mm) and spacings (adaptive step); the paper's steps are 2e-5 to 4e-5 s.",
+              o.start);
+  if (o.jobs > 1)
+    s << o.jobs << " runs at a time, one thread each: the wall times are of runs sharing the "
+                   "machine.\n\n";
+  s << kRowHead;
+  std::vector<StudyMeasures> ms(runs.size());
+  std::vector<std::size_t> order(runs.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  run_concurrently(runs, order, o, [&](std::size_t k, const StudyRun& r) {
+    ms[k] = measure(r, o.start);
+    s << row(names[k], r, ms[k]);
+    write(o, "convergence", heading, s.str() + "\n(running)\n");
+  });
+  const std::size_t dts = o.dts.size();
+  s << "\nTip amplitude change against the finest step (" << o.dts.back() << "): ";
+  for (std::size_t k = 0; k < dts; ++k)
+    s << o.dts[k] << " " << fmt("%+.1f", change(ms[k].tip_amplitude, ms[dts - 1].tip_amplitude))
+      << " %" << (k + 1 < dts ? ", " : "");
+  if (l0_rows.size() >= 2) {
+    const auto& coarse = ms[l0_rows[l0_rows.size() - 2]];
+    const auto& fine = ms[l0_rows.back()];
     s << "; between the two finest spacings "
-      << fmt("%+.1f", change(l0_amps[l0_amps.size() - 2], l0_amps.back()))
-      << " % (l0 = " << fmt("%g", 1e3 * o.l0s[o.l0s.size() - 2]) << " against "
+      << fmt("%+.1f", change(coarse.tip_amplitude, fine.tip_amplitude)) << " % (l0 = "
+      << fmt("%g", 1e3 * o.l0s[o.l0s.size() - 2]) << " against "
       << fmt("%g", 1e3 * o.l0s.back()) << " mm; VALIDATION.md 10 asks for < 5 %)";
+  }
   s << ".\n";
-  write(o, "convergence", "## Convergence (VALIDATION.md 10)", s.str());
+  write(o, "convergence", heading, s.str());
 }
 
 void damage_study(const Options& o) {
@@ -291,6 +359,10 @@ int main(int argc, char** argv) {
                  "convergence: time steps, 'adaptive' or seconds [adaptive 5e-4 2.5e-4]");
   app.add_option("--l0", o.l0s, "convergence: spacings (m)")->capture_default_str();
   app.add_option("--threads,-j", threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--jobs", o.jobs,
+                 "convergence: runs at a time, one OpenMP thread each when more than one")
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--out", o.out, "the Markdown file that receives the tables")
       ->capture_default_str();
