@@ -38,6 +38,7 @@ struct Options {
   std::vector<std::string> dts{"adaptive", "5e-4", "2.5e-4"};
   std::vector<double> l0s{0.004, 0.002};
   int jobs = 1;  // convergence: runs at a time
+  std::string section;  // convergence: a table of its own, "convergence-SECTION"
   std::string out = std::string(SLOSH_SOURCE_DIR) + "/VALIDATION.md";
   std::string command;
 };
@@ -243,8 +244,10 @@ std::vector<StudyRun> run_concurrently(
 }
 
 void convergence_study(const Options& o) {
-  const std::string heading = "## Convergence (VALIDATION.md 10)";
-  const double scene_l0 = slosh::app::load_scene(scene("baffle_les.json")).desc.l0;
+  const std::string heading =
+      "## Convergence (VALIDATION.md 10)" + (o.section.empty() ? "" : ": " + o.section);
+  const slosh::SceneDesc base = slosh::app::load_scene(scene("baffle_les.json")).desc;
+  const double scene_l0 = base.l0, scene_dt_max = base.dt_max;
   std::vector<std::pair<std::string, std::vector<std::string>>> runs;
   std::vector<std::string> names;
   std::vector<double> cost;  // rough: steps x particles, against the adaptive run (~1 ms)
@@ -267,9 +270,14 @@ void convergence_study(const Options& o) {
     }
     l0_rows.push_back(runs.size());
     cost.push_back(std::pow(scene_l0 / l0, 3));
-    runs.push_back({"baffle_les.json", {"resolution.l0=" + fmt("%g", l0)}});
-    names.push_back("l0 = " + fmt("%g", 1e3 * l0) + " mm");
+    // dt_max scales with l0: the scene's 1 ms blows up at l0 = 2 mm (t = 0.018 s), 0.5 ms runs
+    runs.push_back({"baffle_les.json",
+                    {"resolution.l0=" + fmt("%g", l0),
+                     "time.dt_max=" + fmt("%g", scene_dt_max * l0 / scene_l0)}});
+    names.push_back("l0 = " + fmt("%g", 1e3 * l0) + " mm, dt_max = " +
+                    fmt("%g", scene_dt_max * l0 / scene_l0) + " s");
   }
+  const std::string section = o.section.empty() ? "convergence" : "convergence-" + o.section;
   std::ostringstream s;
   s << header(o,
               "VALIDATION.md 10: baffle_les at several time steps (l0 = " +
@@ -288,7 +296,7 @@ void convergence_study(const Options& o) {
   run_concurrently(runs, order, o, [&](std::size_t k, const StudyRun& r) {
     ms[k] = measure(r, o.start);
     s << row(names[k], r, ms[k]);
-    write(o, "convergence", heading, s.str() + "\n(running)\n");
+    write(o, section, heading, s.str() + "\n(running)\n");
   });
   const std::size_t dts = o.dts.size();
   s << "\nTip amplitude change against the finest step (" << o.dts.back() << "): ";
@@ -304,7 +312,7 @@ void convergence_study(const Options& o) {
       << fmt("%g", 1e3 * o.l0s.back()) << " mm; VALIDATION.md 10 asks for < 5 %)";
   }
   s << ".\n";
-  write(o, "convergence", heading, s.str());
+  write(o, section, heading, s.str());
 }
 
 void damage_study(const Options& o) {
@@ -364,6 +372,9 @@ int main(int argc, char** argv) {
                  "convergence: runs at a time, one OpenMP thread each when more than one")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--section", o.section,
+                 "convergence: write a table of its own (study-convergence-SECTION) beside the "
+                 "default one");
   app.add_option("--out", o.out, "the Markdown file that receives the tables")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);

@@ -182,7 +182,7 @@ struct Simulation::Impl {
     const double limit = 50.0 * std::sqrt(sc.gravity * layout.height);
     if (vmax > limit)
       fail("blow-up: speed " + std::to_string(vmax) + " m/s exceeds " + std::to_string(limit) +
-           " m/s (try a smaller time.fixed_dt or time.courant)");
+           " m/s (try a smaller time.fixed_dt, time.dt_max or time.courant)");
   }
 
   // FSI step 1 (with the explicit stage): each solid advances under its elastic and body forces;

@@ -107,12 +107,26 @@ TEST(FsiCoupling, HydrostaticLoadGivesTheSolidsOwnResponse) {
 // in the fluid: no void next to them (n/n0 fell to 0.3 in the blow-up). A marker dips just below
 // the surface threshold beta now and then (measured: 13 of 500 steps, n/n0 >= 0.965), as the
 // fluid particles next to it do (>= 0.967): density noise of the fluid, not a gap.
+// No fluid particle may get inside the baffle. The fluid sees it as its markers, one column of
+// lattice sites (l0 = 4 mm) up to 56 mm: no fluid particle comes nearer a marker than the collision
+// distance 0.5 l0, which puts it at the baffle's face, half a solid spacing from the outer solid
+// particles (measured 2026-12-16: 0.499 solid spacings). Below the top marker's centre (54 mm) no
+// fluid particle gets a quarter solid spacing inside that face. The solid's top 1.4 mm (57.4 mm
+// high) lies above the marker column, and the fluid rounds its corners at the lattice's
+// resolution: it grazes the corner particles there (down to 0.007 solid spacings by 1.5 s; 0.48
+// between 54 and 56 mm by 0.4 s); the top l0/2 + 1.4 mm is only reported.
 TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
   SceneDesc sc = app::load_scene(std::string(SLOSH_SOURCE_DIR) + "/scenes/baffle_laminar.json",
                                  {"solids.0.damping=0"})
                      .desc;
   Simulation sim(sc);
-  double vmax = 0, n_min = 1e9, tip_max = 0;
+  double vmax = 0, n_min = 1e9, tip_max = 0, gap_min = 1e9, top_gap_min = 1e9, marker_gap = 1e9;
+  double marker_top = 0;  // m, the top marker's centre
+  for (Eigen::Index i = 0; i < sim.state().size(); ++i)
+    if (sim.state().kind[static_cast<std::size_t>(i)] == Kind::Solid)
+      marker_top = std::max(marker_top, sim.state().x(1, i));
+  const double spacing = sim.solid(0).spacing();
+  const Eigen::Matrix2Xd x_ref = sim.solid(0).x();
   while (sim.time() < 0.4) {
     ASSERT_NO_THROW(sim.step()) << "t = " << sim.time();
     vmax = std::max(vmax, sim.solid(0).v().colwise().norm().maxCoeff());
@@ -120,13 +134,29 @@ TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
     for (Eigen::Index i = 0; i < s.size(); ++i)
       if (s.kind[static_cast<std::size_t>(i)] == Kind::Solid) n_min = std::min(n_min, s.n[i] / sim.n0());
     tip_max = std::max(tip_max, std::abs(*sim.probes().tip_dx));
+    const Eigen::Matrix2Xd& xs = sim.solid(0).x();
+    for (Eigen::Index i = 0; i < s.size(); ++i) {
+      if (s.kind[static_cast<std::size_t>(i)] != Kind::Fluid) continue;
+      for (Eigen::Index k = 0; k < xs.cols(); ++k) {
+        const double d = (xs.col(k) - s.x.col(i)).norm();
+        double& gap = x_ref(1, k) <= marker_top ? gap_min : top_gap_min;
+        gap = std::min(gap, d);
+      }
+      for (Eigen::Index j = 0; j < s.size(); ++j)
+        if (s.kind[static_cast<std::size_t>(j)] == Kind::Solid)
+          marker_gap = std::min(marker_gap, (s.x.col(j) - s.x.col(i)).norm());
+    }
   }
   std::printf("[coupled] 0.4 s in %ld steps: max solid speed %.3f m/s, min marker n/n0 %.3f, "
-              "max |tip_dx| %.2f mm\n",
-              sim.steps(), vmax, n_min, 1e3 * tip_max);
+              "max |tip_dx| %.2f mm; closest fluid particle to a marker %.2f l0, to a solid particle %.3f "
+              "solid spacings (%.3f above the top marker)\n",
+              sim.steps(), vmax, n_min, 1e3 * tip_max, marker_gap / sc.l0, gap_min / spacing,
+              top_gap_min / spacing);
   EXPECT_LT(vmax, 0.2);
   EXPECT_GT(n_min, 0.9);
   EXPECT_LT(tip_max, 0.02);
+  EXPECT_GT(marker_gap, 0.5 * sc.l0) << "a fluid particle got inside the fluid's image of the baffle";
+  EXPECT_GT(gap_min, 0.25 * spacing) << "a fluid particle got inside the baffle";
 }
 
 }  // namespace
