@@ -32,10 +32,18 @@ std::string shorten(const json& v) {
   return s;
 }
 
-Bound gt(double v) { return {v, false}; }
-Bound ge(double v) { return {v, true}; }
-Bound lt(double v) { return {v, false}; }
-Bound le(double v) { return {v, true}; }
+Bound gt(double v) {
+  return {v, false};
+}
+Bound ge(double v) {
+  return {v, true};
+}
+Bound lt(double v) {
+  return {v, false};
+}
+Bound le(double v) {
+  return {v, true};
+}
 
 // The one table of scene keys. Defaults are taken from SceneDesc / SolidDesc so the two cannot
 // drift apart; required keys (no sensible default) have none.
@@ -65,7 +73,8 @@ std::vector<KeySpec> make_schema() {
         "rectangles of " + what + ", each {\"min\": [x, y], \"max\": [x, y]}");
     add(key + "[]", KeyType::Section, json::object(), "", "one rectangle of " + what);
     required(key + "[].min", KeyType::Point, "m", "lower-left corner [x, y]");
-    required(key + "[].max", KeyType::Point, "m", "upper-right corner [x, y], above and right of min");
+    required(key + "[].max", KeyType::Point, "m",
+             "upper-right corner [x, y], above and right of min");
   };
 
   add("extends", KeyType::String, nullptr, "",
@@ -80,8 +89,8 @@ std::vector<KeySpec> make_schema() {
   add("resolution", KeyType::Section, json::object(), "", "particle resolution");
   add("resolution.l0", KeyType::Number, d.l0, "m", "fluid particle spacing").lo = gt(0);
   {
-    KeySpec& k = add("resolution.re_factor", KeyType::Number, d.re_factor, "",
-                     "kernel radius re / l0");
+    KeySpec& k =
+        add("resolution.re_factor", KeyType::Number, d.re_factor, "", "kernel radius re / l0");
     k.lo = gt(1);
     k.hi = le(5);
   }
@@ -112,7 +121,10 @@ std::vector<KeySpec> make_schema() {
     k.lo = gt(0);
     k.hi = le(1);
   }
-  add("time.dt_max", KeyType::Number, d.dt_max, "s", "adaptive step: upper bound").lo = gt(0);
+  add("time.dt_max", KeyType::Number, d.dt_max, "s",
+      "adaptive step: upper bound; scale it with l0 (at l0 = 2 mm 1e-3 s blows up within 0.02 s, "
+      "5e-4 s runs)")
+      .lo = gt(0);
 
   add("tank", KeyType::Section, json::object(), "", "the rectangular tank (inner size)");
   required("tank.width", KeyType::Number, "m", "inner width").lo = gt(0);
@@ -150,11 +162,11 @@ std::vector<KeySpec> make_schema() {
   required("solids[].min", KeyType::Point, "m", "lower-left corner [x, y]");
   required("solids[].max", KeyType::Point, "m", "upper-right corner [x, y]");
   add("solids[].density", KeyType::Number, sd.density, "kg/m^3", "density").lo = gt(0);
-  add("solids[].youngs_modulus", KeyType::Number, sd.youngs_modulus, "Pa", "Young's modulus E")
-      .lo = gt(0);
+  add("solids[].youngs_modulus", KeyType::Number, sd.youngs_modulus, "Pa", "Young's modulus E").lo =
+      gt(0);
   {
-    KeySpec& k = add("solids[].poisson_ratio", KeyType::Number, sd.poisson_ratio, "",
-                     "Poisson ratio nu");
+    KeySpec& k =
+        add("solids[].poisson_ratio", KeyType::Number, sd.poisson_ratio, "", "Poisson ratio nu");
     k.lo = ge(0);
     k.hi = lt(0.5);
   }
@@ -175,7 +187,8 @@ std::vector<KeySpec> make_schema() {
     k.hi = le(1);
   }
   add("solids[].damping", KeyType::Number, sd.damping, "1/s",
-      "mass-proportional velocity damping of the solid (structural damping; the coupling needs none; 0 = none)")
+      "mass-proportional velocity damping of the solid (structural damping; the coupling needs "
+      "none; 0 = none)")
       .lo = ge(0);
 
   add("turbulence", KeyType::Section, json::object(), "", "sub-particle-scale turbulence (LES)");
@@ -246,7 +259,8 @@ std::vector<KeySpec> make_schema() {
       "write front_x (dam-break leading edge from the left wall, m) to probes.csv");
 
   add("render", KeyType::Section, json::object(), "", "frames and video (slosh render)");
-  add("render.field", KeyType::String, "pressure", "", "colour by \"pressure\", \"stress\" or \"speed\"")
+  add("render.field", KeyType::String, "pressure", "",
+      "colour by \"pressure\", \"stress\" or \"speed\"")
       .choices = {"pressure", "stress", "speed"};
   add("render.frame", KeyType::String, "lab", "",
       "\"lab\" (the tank rolls on screen) or \"tank\" (drawn in the tank frame)")
@@ -619,7 +633,9 @@ std::string KeySpec::expected() const {
   return out;
 }
 
-const std::vector<KeySpec>& scene_schema() { return schema().keys; }
+const std::vector<KeySpec>& scene_schema() {
+  return schema().keys;
+}
 
 const KeySpec* find_spec(const std::string& schema_key) {
   const Schema& s = schema();
@@ -783,14 +799,22 @@ SceneDesc to_scene_desc(const json& r) {
 std::string schema_markdown() {
   auto type_name = [](const KeySpec& k) -> std::string {
     switch (k.type) {
-      case KeyType::Section: return "object";
-      case KeyType::Number: return "number";
-      case KeyType::Integer: return "integer";
-      case KeyType::Bool: return "bool";
-      case KeyType::String: return "string";
-      case KeyType::Point: return "[x, y]";
-      case KeyType::Range: return "[min, max]";
-      case KeyType::List: return "list";
+      case KeyType::Section:
+        return "object";
+      case KeyType::Number:
+        return "number";
+      case KeyType::Integer:
+        return "integer";
+      case KeyType::Bool:
+        return "bool";
+      case KeyType::String:
+        return "string";
+      case KeyType::Point:
+        return "[x, y]";
+      case KeyType::Range:
+        return "[min, max]";
+      case KeyType::List:
+        return "list";
     }
     return "";
   };

@@ -10,8 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <ctime>
+#include <exception>
 #include <functional>
 #include <iostream>
 #include <mutex>
@@ -37,7 +37,7 @@ struct Options {
   double ppe_dt = 2e-4, ppe_end = 1.0;  // s: the fixed-step pair of the ppe study
   std::vector<std::string> dts{"adaptive", "5e-4", "2.5e-4"};
   std::vector<double> l0s{0.004, 0.002};
-  int jobs = 1;  // convergence: runs at a time
+  int jobs = 1;         // convergence: runs at a time
   std::string section;  // convergence: a table of its own, "convergence-SECTION"
   std::string out = std::string(SLOSH_SOURCE_DIR) + "/VALIDATION.md";
   std::string command;
@@ -76,8 +76,8 @@ std::string header(const Options& o, const std::string& what, double start) {
   char date[32];
   std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
   std::ostringstream s;
-  s << what << "\n\nMade by `" << o.command << "` on " << date << ", " << (o.jobs > 1 ? 1 : omp_get_max_threads())
-    << " OpenMP threads; runs of " << o.end << " s";
+  s << what << "\n\nMade by `" << o.command << "` on " << date << ", "
+    << (o.jobs > 1 ? 1 : omp_get_max_threads()) << " OpenMP threads; runs of " << o.end << " s";
   if (start >= 0)
     s << ", measures from t = " << start
       << " s on (every step sampled; amplitude = half the peak-to-peak range; peak = largest "
@@ -256,16 +256,16 @@ void convergence_study(const Options& o) {
     if (dt != "adaptive") sets.push_back("time.fixed_dt=" + dt);
     cost.push_back(dt == "adaptive" ? 1.0 : 1e-3 / std::stod(dt));
     runs.push_back({"baffle_les.json", sets});
-    names.push_back("dt = " + dt + (dt == "adaptive" ? "" : " s") + ", l0 = " +
-                    fmt("%g", 1e3 * scene_l0) + " mm");
+    names.push_back("dt = " + dt + (dt == "adaptive" ? "" : " s") +
+                    ", l0 = " + fmt("%g", 1e3 * scene_l0) + " mm");
   }
   // spacings at the adaptive step; the scene's own spacing is the dt = adaptive run above
   const bool has_adaptive = std::find(o.dts.begin(), o.dts.end(), "adaptive") != o.dts.end();
   std::vector<std::size_t> l0_rows;
   for (double l0 : o.l0s) {
     if (l0 == scene_l0 && has_adaptive) {
-      l0_rows.push_back(static_cast<std::size_t>(
-          std::find(o.dts.begin(), o.dts.end(), "adaptive") - o.dts.begin()));
+      l0_rows.push_back(static_cast<std::size_t>(std::find(o.dts.begin(), o.dts.end(), "adaptive") -
+                                                 o.dts.begin()));
       continue;
     }
     l0_rows.push_back(runs.size());
@@ -274,19 +274,20 @@ void convergence_study(const Options& o) {
     runs.push_back({"baffle_les.json",
                     {"resolution.l0=" + fmt("%g", l0),
                      "time.dt_max=" + fmt("%g", scene_dt_max * l0 / scene_l0)}});
-    names.push_back("l0 = " + fmt("%g", 1e3 * l0) + " mm, dt_max = " +
-                    fmt("%g", scene_dt_max * l0 / scene_l0) + " s");
+    names.push_back("l0 = " + fmt("%g", 1e3 * l0) +
+                    " mm, dt_max = " + fmt("%g", scene_dt_max * l0 / scene_l0) + " s");
   }
   const std::string section = o.section.empty() ? "convergence" : "convergence-" + o.section;
   std::ostringstream s;
-  s << header(o,
-              "VALIDATION.md 10: baffle_les at several time steps (l0 = " +
-                  fmt("%g", 1e3 * scene_l0) +
-                  " mm) and spacings (adaptive step); the paper's steps are 2e-5 to 4e-5 s.",
-              o.start);
+  s << header(
+      o,
+      "VALIDATION.md 10: baffle_les at several time steps (l0 = " + fmt("%g", 1e3 * scene_l0) +
+          " mm) and spacings (adaptive step); the paper's steps are 2e-5 to 4e-5 s.",
+      o.start);
   if (o.jobs > 1)
-    s << o.jobs << " runs at a time, one thread each: the wall times are of runs sharing the "
-                   "machine.\n\n";
+    s << o.jobs
+      << " runs at a time, one thread each: the wall times are of runs sharing the "
+         "machine.\n\n";
   s << kRowHead;
   std::vector<StudyMeasures> ms(runs.size());
   std::vector<std::size_t> order(runs.size());
@@ -307,8 +308,8 @@ void convergence_study(const Options& o) {
     const auto& coarse = ms[l0_rows[l0_rows.size() - 2]];
     const auto& fine = ms[l0_rows.back()];
     s << "; between the two finest spacings "
-      << fmt("%+.1f", change(coarse.tip_amplitude, fine.tip_amplitude)) << " % (l0 = "
-      << fmt("%g", 1e3 * o.l0s[o.l0s.size() - 2]) << " against "
+      << fmt("%+.1f", change(coarse.tip_amplitude, fine.tip_amplitude))
+      << " % (l0 = " << fmt("%g", 1e3 * o.l0s[o.l0s.size() - 2]) << " against "
       << fmt("%g", 1e3 * o.l0s.back()) << " mm; VALIDATION.md 10 asks for < 5 %)";
   }
   s << ".\n";

@@ -9,9 +9,9 @@
 
 #include "elastic_solid.h"
 #include "fsi_coupling.h"
-#include "test_scenes.h"
 #include "scene_loader.h"
 #include "simulation.h"
+#include "test_scenes.h"
 
 namespace slosh {
 namespace {
@@ -90,9 +90,10 @@ TEST(FsiCoupling, HydrostaticLoadGivesTheSolidsOwnResponse) {
       vmax_alone = std::max(vmax_alone, alone.v().colwise().norm().maxCoeff());
       dev = std::max(dev, (c.solid().x() - alone.x()).cwiseAbs().maxCoeff());
     }
-    std::printf("[fsi] rho_s %.0f: max solid speed %.3e m/s (solid alone %.3e), largest position "
-                "difference %.2e m over %d steps\n",
-                rho, vmax, vmax_alone, dev, steps);
+    std::printf(
+        "[fsi] rho_s %.0f: max solid speed %.3e m/s (solid alone %.3e), largest position "
+        "difference %.2e m over %d steps\n",
+        rho, vmax, vmax_alone, dev, steps);
     if (rho == kRhoFluid) {
       EXPECT_LT(vmax, 1e-7);
     }
@@ -132,7 +133,8 @@ TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
     vmax = std::max(vmax, sim.solid(0).v().colwise().norm().maxCoeff());
     const ParticleState& s = sim.state();
     for (Eigen::Index i = 0; i < s.size(); ++i)
-      if (s.kind[static_cast<std::size_t>(i)] == Kind::Solid) n_min = std::min(n_min, s.n[i] / sim.n0());
+      if (s.kind[static_cast<std::size_t>(i)] == Kind::Solid)
+        n_min = std::min(n_min, s.n[i] / sim.n0());
     tip_max = std::max(tip_max, std::abs(*sim.probes().tip_dx));
     const Eigen::Matrix2Xd& xs = sim.solid(0).x();
     for (Eigen::Index i = 0; i < s.size(); ++i) {
@@ -147,15 +149,17 @@ TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
           marker_gap = std::min(marker_gap, (s.x.col(j) - s.x.col(i)).norm());
     }
   }
-  std::printf("[coupled] 0.4 s in %ld steps: max solid speed %.3f m/s, min marker n/n0 %.3f, "
-              "max |tip_dx| %.2f mm; closest fluid particle to a marker %.2f l0, to a solid particle %.3f "
-              "solid spacings (%.3f above the top marker)\n",
-              sim.steps(), vmax, n_min, 1e3 * tip_max, marker_gap / sc.l0, gap_min / spacing,
-              top_gap_min / spacing);
+  std::printf(
+      "[coupled] 0.4 s in %ld steps: max solid speed %.3f m/s, min marker n/n0 %.3f, "
+      "max |tip_dx| %.2f mm; closest fluid particle to a marker %.2f l0, to a solid particle %.3f "
+      "solid spacings (%.3f above the top marker)\n",
+      sim.steps(), vmax, n_min, 1e3 * tip_max, marker_gap / sc.l0, gap_min / spacing,
+      top_gap_min / spacing);
   EXPECT_LT(vmax, 0.2);
   EXPECT_GT(n_min, 0.9);
   EXPECT_LT(tip_max, 0.02);
-  EXPECT_GT(marker_gap, 0.5 * sc.l0) << "a fluid particle got inside the fluid's image of the baffle";
+  EXPECT_GT(marker_gap, 0.5 * sc.l0)
+      << "a fluid particle got inside the fluid's image of the baffle";
   EXPECT_GT(gap_min, 0.25 * spacing) << "a fluid particle got inside the baffle";
 }
 
