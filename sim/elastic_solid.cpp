@@ -163,6 +163,9 @@ ElasticSolid::ElasticSolid(const SolidDesc& desc, double spacing, const SolidOpt
   F_.assign(static_cast<std::size_t>(N), Eigen::Matrix2d::Identity());
   P_.assign(static_cast<std::size_t>(N), Eigen::Matrix2d::Zero());
   acc_.setZero(2, n_);
+  pieces_.distance = std::min(dx_, dy_);
+  pieces_.stiffness = desc.youngs_modulus;  // N/m per m of depth
+  pieces_.damping = 2 * opt_.contact_damping_ratio * std::sqrt(pieces_.stiffness * mass_ / 2);
   xstart_.setZero(2, n_);
 }
 
@@ -470,6 +473,10 @@ int ElasticSolid::advance(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matri
   for (int s = 0; s < steps; ++s) {
     compute_stress(x_);
     accumulate_forces(x_, acc_);
+    // an intact solid has no unbonded pair within a spacing: skip the search until a bond broke
+    if (broken_total_ > 0)
+      piece_contacts_ += add_self_contact(pieces_, x_.leftCols(n_), v_.leftCols(n_), mass_, row_,
+                                          col_, pieces_work_, acc_);
     for (Eigen::Index i = 0; i < n_; ++i) {
       double ax = acc_(0, i), ay = acc_(1, i);
       if (has_ext) {
@@ -481,6 +488,7 @@ int ElasticSolid::advance(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matri
       x_(0, i) += h * v_(0, i);
       x_(1, i) += h * v_(1, i);
     }
+    wall_contacts_ += apply_wall_contact(walls_, x_.leftCols(n_), v_.leftCols(n_));
     update_ghosts();
     if (breaking) update_bonds();
   }
@@ -660,6 +668,34 @@ double ElasticSolid::elastic_energy() const {
 
 double ElasticSolid::kinetic_energy() const {
   return 0.5 * mass_ * v_.leftCols(n_).squaredNorm();
+}
+
+std::string solid_state_problem(const ElasticSolid& b, double speed_limit) {
+  const auto x = b.x();
+  const auto v = b.v();
+  const SolidWallContact& w = b.wall_contact();
+  auto where = [&](Eigen::Index i) {
+    return "particle " + std::to_string(i) + " at (" + std::to_string(x(0, i)) + ", " +
+           std::to_string(x(1, i)) + ") m, velocity (" + std::to_string(v(0, i)) + ", " +
+           std::to_string(v(1, i)) + ") m/s, " + std::to_string(b.broken_per_particle()[i]) +
+           " of its bonds broken (" + std::to_string(b.broken_bonds()) + " in all)";
+  };
+  double vmax = 0;
+  Eigen::Index worst = 0;
+  for (Eigen::Index i = 0; i < b.size(); ++i) {
+    if (!x.col(i).allFinite() || !v.col(i).allFinite()) return "non-finite value: " + where(i);
+    if (w.enabled && ((x.col(i) - w.lo).minCoeff() < 0 || (w.hi - x.col(i)).minCoeff() < 0))
+      return "past a tank wall: " + where(i);
+    const double speed = v.col(i).norm();
+    if (speed > vmax) {
+      vmax = speed;
+      worst = i;
+    }
+  }
+  if (vmax > speed_limit)
+    return "blow-up: speed " + std::to_string(vmax) + " m/s exceeds " +
+           std::to_string(speed_limit) + " m/s: " + where(worst);
+  return "";
 }
 
 }  // namespace slosh

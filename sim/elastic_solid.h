@@ -42,6 +42,11 @@
 //   such particles is a central spring (stiffness E V^2 W / |X_ij|^2, unstressed when it appears). The same holds for a particle
 //   whose neighbourhood cannot support a gradient (< 3 bonds or 4 det B / tr(B)^2 < 0.25). A
 //   particle with no bonds left is free.
+// Pieces: once a bond has broken, particles without an intact bond between them repel when closer
+//   than the spacing (linear spring-dashpot, stiffness E; solid_self_contact.h), so that pieces do
+//   not pass through each other.
+// Walls: optional hard contact of the free particles with the tank's inner faces after every
+//   sub-step (solid_wall_contact.h), so that loose pieces cannot sink through the floor.
 // Accuracy (dry baffle 4 x 57.4 mm, E = 4 MPa, nu = 0.49; tests/physics/test_solid_physics.cpp):
 //   spacing 4/3 mm (3 across): f1 -0.1 %, static deflection -0.1 %; 1 mm (4 across): -0.5 %,
 //   +0.7 %; 2 mm (2 across) is rejected (f1 about +100 %): spacing_ratio <= 1/3 at l0 = 4 mm.
@@ -51,9 +56,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "scene.h"
+#include "solid_self_contact.h"
+#include "solid_wall_contact.h"
 
 namespace slosh {
 
@@ -83,6 +91,9 @@ struct SolidOptions {
   // particles' second moment of area equals the section's (bending stiffness exact for a linear
   // strain profile); mass and volume stay exact. Off: particles at the cell centres.
   bool bending_lattice = true;
+  // Contact between particles without an intact bond (pieces of a broken solid,
+  // solid_self_contact.h): damping ratio of a contacting pair (1 = critical: pieces do not bounce).
+  double contact_damping_ratio = 1.0;
 };
 
 class ElasticSolid {
@@ -120,6 +131,12 @@ class ElasticSolid {
   double stable_dt() const;                        // s, cfl * min(dx, dy) / wave_speed()
   const SolidOptions& options() const { return opt_; }
   void set_damping(double per_second) { opt_.damping = per_second; }
+  // Walls the free particles may not cross (solid_wall_contact.h), applied after every sub-step
+  // of advance(); off by default (a standalone solid has no tank).
+  void set_wall_contact(const SolidWallContact& c) { walls_ = c; }
+  const SolidWallContact& wall_contact() const { return walls_; }
+  long wall_contacts() const { return wall_contacts_; }  // particle-face corrections so far
+  long piece_contacts() const { return piece_contacts_; }  // contacting pairs summed over sub-steps
 
   // elastic + hourglass acceleration (m/s^2) of the free particles at the current positions;
   // acc is resized to 2 x size().
@@ -199,6 +216,12 @@ class ElasticSolid {
   Eigen::VectorXi broken_free_;
   int broken_total_ = 0;
 
+  SolidWallContact walls_;
+  long wall_contacts_ = 0;
+  SolidSelfContact pieces_;
+  SelfContactWork pieces_work_;
+  long piece_contacts_ = 0;
+
   // workspace (no allocation per sub-step)
   mutable std::vector<Eigen::Matrix2d> F_, P_;
   Eigen::Matrix2Xd acc_, xstart_;
@@ -209,5 +232,10 @@ class ElasticSolid {
   int tip_idx_[2] = {0, 0};
   double tip_w_[2] = {1, 0};
 };
+
+// Why the solid's state cannot go on, or "" if it can: a non-finite position or velocity, a free
+// particle faster than speed_limit (m/s), or one past the inner faces of its wall contact (when
+// enabled, whatever its gap). The message names the particle, its values and its broken bonds.
+std::string solid_state_problem(const ElasticSolid& b, double speed_limit);
 
 }  // namespace slosh

@@ -15,6 +15,20 @@
 //     the marker whose cell (nearest marker in the reference state) it lies in, so the force on
 //     the solid is -grad p over its own volume (a hydrostatic field gives exactly its buoyancy);
 //     the markers take the new positions and v_m = (x^{n+1}_m - x^n_m) / dt.
+// Damage: the MLS weights of a marker whose stencil has torn apart would put it between the pieces
+// (measured, scenes/baffle_damage.json: the clamp marker 4.5 cm from its particles, on top of the
+// folded tip's marker; the pressure solve blew up at t = 1.7 s). So each marker has an anchor (its
+// nearest stencil particle in the reference); a stencil particle whose distance to the anchor has
+// changed by more than half a solid spacing leaves the stencil for good, and the marker is re-fitted
+// on the particles that stayed (linear MLS on their reference positions; fewer than an affine fit
+// needs: it translates with its anchor). The re-fit moves the marker at the start of a step.
+// Once a bond has broken, the cells are also re-derived every step from the current positions
+// (nearest marker at x^n): a piece that has come loose drifts away from the marker it started in
+// and takes the pressure gradient where it is now, not where it was. While the solid is intact the
+// reference cells stay (the markers follow the solid, so they are the same cells; bitwise the
+// same results as before). Both solid advances keep the free particles inside the tank
+// (solid_wall_contact.h): the fluid's walls act on the solid only through the markers' pressure,
+// which does not hold up a loose piece denser than the fluid.
 // So the PPE sees the markers where the solid goes in this step, up to the solid's response to
 // this step's pressure (dt^2/2 grad p / rho_s, 0.42 of what a fluid particle of the marker would
 // get: an under-correction, like a wall's), and the pressure enters the solid smoothly over its
@@ -52,7 +66,10 @@ namespace slosh {
 class SolidCoupling {
  public:
   // markers: indices of this solid's marker particles in s (their positions are the reference).
-  SolidCoupling(const SolidDesc& desc, double l0, std::vector<int> markers, const ParticleState& s);
+  // walls: the tank's inner faces for the solid's own wall contact (its gap is set here, a
+  // quarter of the solid spacing: see solid_wall_contact.h); disabled: no contact.
+  SolidCoupling(const SolidDesc& desc, double l0, std::vector<int> markers, const ParticleState& s,
+                SolidWallContact walls = {});
 
   // Marker positions and velocities from the solid's current state (x = sum phi x_k,
   // v = sum phi v_k); used at set-up.
@@ -70,11 +87,21 @@ class SolidCoupling {
 
   const ElasticSolid& solid() const { return solid_; }
   const std::vector<int>& markers() const { return markers_; }
-  // marker cell of each solid particle (index into markers())
+  // marker cell of each solid particle (index into markers()): the nearest marker in the
+  // reference state while the solid is intact, the nearest marker at the start of the step once a
+  // bond has broken (see correct())
   const std::vector<int>& owner() const { return owner_; }
 
  private:
   Eigen::Vector2d interpolate(std::size_t m, const Eigen::Ref<const Eigen::Matrix2Xd>& f) const;
+  Eigen::Vector2d marker_position(std::size_t m, const Eigen::Ref<const Eigen::Matrix2Xd>& x) const;
+  // MLS weights of marker m over its attached stencil particles; false (and the marker follows its
+  // anchor by translation) if they cannot support an affine fit
+  bool fit(std::size_t m);
+  // detaches the stencil particles whose distance to their marker's anchor changed by more than
+  // half a solid spacing since the reference state, re-fits those markers; true if any changed
+  bool detach_torn_stencils();
+  void reassign_owners();  // owner_ <- nearest marker at x_start_ (current solid positions)
 
   ElasticSolid solid_;
   ElasticSolid pred_;  // predictor copy
@@ -82,6 +109,11 @@ class SolidCoupling {
   // CSR: marker m interpolates from solid particles idx_[off_[m] .. off_[m+1]) with weights phi_
   std::vector<int> off_, idx_;
   std::vector<double> phi_;
+  std::vector<char> detached_;  // per stencil entry: torn away from the anchor (weight 0)
+  std::vector<int> anchor_;     // per marker: the stencil particle nearest it in the reference
+  Eigen::Matrix2Xd Xm_;         // marker reference positions
+  Eigen::Matrix2Xd offset_;     // marker position = sum phi x + offset (non-zero: anchor-only)
+  double radius_ = 0;           // m, MLS stencil radius
   std::vector<int> owner_;      // per solid particle: the marker whose cell it lies in
   Eigen::Matrix2Xd x_start_;    // marker positions at the start of the step
   Eigen::Matrix2Xd a_ext_, a_p_, work_;

@@ -67,9 +67,14 @@ struct Simulation::Impl {
     movable.assign(static_cast<std::size_t>(count), 0);
     mass.setConstant(count, sc.density * sc.l0 * sc.l0);
     for (Eigen::Index i = 0; i < count; ++i) movable[i] = s.kind[i] == Kind::Fluid;
+    // the solids' own contact with the tank's inner faces (loose pieces; solid_wall_contact.h)
+    SolidWallContact walls;
+    walls.enabled = true;
+    walls.hi = Eigen::Vector2d(layout.width, layout.height);
+    walls.restitution = sc.collision_restitution;
     for (std::size_t k = 0; k < sc.solids.size(); ++k) {
       try {
-        solids.emplace_back(sc.solids[k], sc.l0, layout.solid_markers[k], s);
+        solids.emplace_back(sc.solids[k], sc.l0, layout.solid_markers[k], s, walls);
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument("key \"solids." + std::to_string(k) + "\": " + e.what());
       }
@@ -179,10 +184,23 @@ struct Simulation::Impl {
         fail("non-finite value at particle " + std::to_string(i));
       vmax = std::max(vmax, s.v.col(i).norm());
     }
-    const double limit = 50.0 * std::sqrt(sc.gravity * layout.height);
+    const double limit = speed_limit();
     if (vmax > limit)
       fail("blow-up: speed " + std::to_string(vmax) + " m/s exceeds " + std::to_string(limit) +
            " m/s (try a smaller time.fixed_dt or time.courant)");
+    for (std::size_t k = 0; k < solids.size(); ++k) check_solid(k);
+  }
+
+  // a sane bound for any particle: 50 x the speed of a wave as deep as the tank
+  double speed_limit() const { return 50.0 * std::sqrt(sc.gravity * layout.height); }
+
+  // the solids are advanced apart from the fluid state (fine particles, sub-stepped): the same
+  // blow-up checks on their own particles, and that none got past a tank wall (the wall contact
+  // should make that impossible; a slip would otherwise go unnoticed, as a 1 m escape once did)
+  void check_solid(std::size_t k) const {
+    const std::string why = solid_state_problem(solids[k].solid(), speed_limit());
+    if (!why.empty())
+      fail("solid " + std::to_string(k) + ": " + why + " (try a smaller time.fixed_dt)");
   }
 
   // FSI step 1 (with the explicit stage): each solid advances under its elastic and body forces;

@@ -129,5 +129,41 @@ TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
   EXPECT_LT(tip_max, 0.02);
 }
 
+// A loose piece in the fluid (issue 5): a free (unclamped) 12 x 12 mm block, three times denser
+// than the oil, sinks 20 mm to the floor of a small still tank. It must stay a solid inside the
+// tank (no particle past a wall face: the solid's own wall contact, solid_wall_contact.h) and the
+// run must not blow up (the time step checks the solid too); it ends on the floor.
+TEST(FsiCoupling, DenseFreeBlockSinksToTheFloorAndStaysInTheTank) {
+  SceneDesc sc = oil_tank();
+  sc.tank_width = 0.1;
+  sc.tank_height = 0.08;
+  sc.fluid_blocks = {{{0, 0}, {0.1, 0.048}}};
+  SolidDesc block;
+  block.rect.min = {0.044, 0.02};
+  block.rect.max = {0.056, 0.032};
+  block.density = 3000;
+  block.youngs_modulus = 5.0e5;
+  block.poisson_ratio = 0.49;
+  sc.solids = {block};
+  Simulation sim(sc);
+  const double gap = 0.25 * std::min(sim.solid(0).dx(), sim.solid(0).dy());
+  double lowest = 1e9, escape = 0;
+  while (sim.time() < 0.2) {
+    ASSERT_NO_THROW(sim.step()) << "t = " << sim.time();
+    const auto x = sim.solid(0).x();
+    lowest = std::min(lowest, x.row(1).minCoeff());
+    escape = std::max({escape, -x.row(0).minCoeff(), x.row(0).maxCoeff() - sc.tank_width,
+                       -x.row(1).minCoeff(), x.row(1).maxCoeff() - sc.tank_height});
+  }
+  const double bottom = sim.solid(0).x().row(1).minCoeff();
+  std::printf("[loose block] 0.2 s in %ld steps: lowest particle %.3f mm (contact plane %.3f mm), "
+              "at the end %.3f mm; %ld wall contacts; deepest past a wall %.3f mm\n",
+              sim.steps(), 1e3 * lowest, 1e3 * gap, 1e3 * bottom, sim.solid(0).wall_contacts(),
+              1e3 * escape);
+  EXPECT_LE(escape, 0.0);
+  EXPECT_GE(lowest, gap - 1e-12);
+  EXPECT_LT(bottom, 0.25 * (block.rect.min.y())) << "the block did not reach the floor";
+}
+
 }  // namespace
 }  // namespace slosh

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "elastic_solid.h"
 #include "test_scenes.h"
@@ -269,6 +270,38 @@ TEST(ElasticSolid, TipPositionFollowsABentBaffle) {
   s.set_positions(x);
   EXPECT_NEAR(s.tip_position().x() - s.tip_rest_position().x(), g * 0.0574, 1e-12);
   EXPECT_NEAR(s.tip_position().y() - s.tip_rest_position().y(), 0.0, 1e-12);
+}
+
+
+// The health check the time step runs on every solid (Simulation fails with its message).
+TEST(ElasticSolid, StateProblemNamesNonFiniteFastOrEscapedParticles) {
+  ElasticSolid s(paper_baffle(), 0.001);
+  EXPECT_EQ(solid_state_problem(s, 90.0), "");
+  Eigen::Matrix2Xd v = Eigen::Matrix2Xd::Zero(2, s.size());
+  v(0, 7) = 120.0;
+  s.set_velocities(v);
+  const std::string fast = solid_state_problem(s, 90.0);
+  EXPECT_NE(fast.find("blow-up"), std::string::npos) << fast;
+  EXPECT_NE(fast.find("particle 7 "), std::string::npos) << fast;
+  v(0, 7) = 0.0;
+  v(1, 3) = std::nan("");
+  s.set_velocities(v);
+  const std::string nan = solid_state_problem(s, 90.0);
+  EXPECT_NE(nan.find("non-finite"), std::string::npos) << nan;
+  EXPECT_NE(nan.find("particle 3 "), std::string::npos) << nan;
+  s.set_velocities(Eigen::Matrix2Xd::Zero(2, s.size()));
+  // a particle below the floor: only a problem when the solid has walls
+  Eigen::Matrix2Xd x = s.x();
+  x(1, 5) = -0.001;
+  s.set_positions(x);
+  EXPECT_EQ(solid_state_problem(s, 90.0), "");
+  SolidWallContact walls;
+  walls.enabled = true;
+  walls.hi = Eigen::Vector2d(0.609, 0.345);
+  s.set_wall_contact(walls);
+  const std::string out = solid_state_problem(s, 90.0);
+  EXPECT_NE(out.find("past a tank wall"), std::string::npos) << out;
+  EXPECT_NE(out.find("particle 5 "), std::string::npos) << out;
 }
 
 }  // namespace
