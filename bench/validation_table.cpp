@@ -249,8 +249,8 @@ void damage_study(const Options& o) {
       "baffle (E = 4 MPa) with break_strain 0.05.",
       -1);
   s << "| run | first break (s) | its height above the clamp (mm) | bonds broken at the end | "
-       "lowest tip_dy (mm) | "
-       "steps | wall (s) | status |\n|---|---|---|---|---|---|---|---|\n";
+       "lowest tip_dy (mm) | deepest solid particle past a tank wall (mm) | "
+       "steps | wall (s) | status |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto* r : {&soft, &stiff}) {
     const double dy =
         r->tip_dy.y.empty() ? 0 : *std::min_element(r->tip_dy.y.begin(), r->tip_dy.y.end());
@@ -258,7 +258,7 @@ void damage_study(const Options& o) {
       << (r->first_break_t < 0 ? std::string("none") : fmt("%.3f", r->first_break_t)) << " | "
       << (r->first_break_t < 0 ? std::string("-") : fmt("%.1f", 1e3 * r->first_break_height))
       << " | " << (r->broken.y.empty() ? 0 : r->broken.y.back()) << " | " << fmt("%.1f", 1e3 * dy)
-      << " | " << r->steps << " | " << fmt("%.0f", r->wall_s) << " | " << status(*r) << " |\n";
+      << " | " << fmt("%.2f", 1e3 * r->solid_escape) << " | " << r->steps << " | " << fmt("%.0f", r->wall_s) << " | " << status(*r) << " |\n";
   }
   write(o, "damage", "## Damage (VALIDATION.md 13, issue 5)", s.str());
 }

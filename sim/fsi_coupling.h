@@ -1,8 +1,8 @@
 // Two-way fluid-structure coupling (Yang et al. 2018, Sec. 2.3 and Fig. 1). The fluid sees each
 // solid through marker particles on the fluid lattice (Kind::Solid in the fluid state, spacing l0);
 // the solid itself is a finer particle solid (elastic_solid.h). The markers follow the solid
-// through fixed linear moving-least-squares weights (a rigid or affine motion of the solid moves
-// them exactly).
+// through linear moving-least-squares weights, fixed while the solid is intact (a rigid or affine
+// motion of the solid moves them exactly; re-fitted after damage, see "Damage" below).
 //
 // One fluid step n -> n+1 (Simulation::Impl::step):
 //   predict (with the fluid's explicit stage, before the PPE): a copy of the solid advances by dt

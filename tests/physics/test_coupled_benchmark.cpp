@@ -148,7 +148,7 @@ TEST(FsiCoupling, DenseFreeBlockSinksToTheFloorAndStaysInTheTank) {
   Simulation sim(sc);
   const double gap = 0.25 * std::min(sim.solid(0).dx(), sim.solid(0).dy());
   double lowest = 1e9, escape = 0;
-  while (sim.time() < 0.2) {
+  while (sim.time() < 0.3) {
     ASSERT_NO_THROW(sim.step()) << "t = " << sim.time();
     const auto x = sim.solid(0).x();
     lowest = std::min(lowest, x.row(1).minCoeff());
@@ -156,7 +156,7 @@ TEST(FsiCoupling, DenseFreeBlockSinksToTheFloorAndStaysInTheTank) {
                        -x.row(1).minCoeff(), x.row(1).maxCoeff() - sc.tank_height});
   }
   const double bottom = sim.solid(0).x().row(1).minCoeff();
-  std::printf("[loose block] 0.2 s in %ld steps: lowest particle %.3f mm (contact plane %.3f mm), "
+  std::printf("[loose block] 0.3 s in %ld steps: lowest particle %.3f mm (contact plane %.3f mm), "
               "at the end %.3f mm; %ld wall contacts; deepest past a wall %.3f mm\n",
               sim.steps(), 1e3 * lowest, 1e3 * gap, 1e3 * bottom, sim.solid(0).wall_contacts(),
               1e3 * escape);
