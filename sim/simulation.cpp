@@ -67,9 +67,14 @@ struct Simulation::Impl {
     movable.assign(static_cast<std::size_t>(count), 0);
     mass.setConstant(count, sc.density * sc.l0 * sc.l0);
     for (Eigen::Index i = 0; i < count; ++i) movable[i] = s.kind[i] == Kind::Fluid;
+    // the solids' own contact with the tank's inner faces (loose pieces; solid_wall_contact.h)
+    SolidWallContact walls;
+    walls.enabled = true;
+    walls.hi = Eigen::Vector2d(layout.width, layout.height);
+    walls.restitution = sc.collision_restitution;
     for (std::size_t k = 0; k < sc.solids.size(); ++k) {
       try {
-        solids.emplace_back(sc.solids[k], sc.l0, layout.solid_markers[k], s);
+        solids.emplace_back(sc.solids[k], sc.l0, layout.solid_markers[k], s, walls);
       } catch (const std::invalid_argument& e) {
         throw std::invalid_argument("key \"solids." + std::to_string(k) + "\": " + e.what());
       }
@@ -112,13 +117,13 @@ struct Simulation::Impl {
     v_star = s.v;
     const bool les = sc.turbulence == TurbulenceModel::Smagorinsky;
     if (les)
-      smagorinsky_stress(nl, s.kind, s.v, kc.n0, sc.smagorinsky_cs,
-                         sc.filter_width_factor * sc.l0, sps);
+      smagorinsky_stress(nl, s.kind, s.v, kc.n0, sc.smagorinsky_cs, sc.filter_width_factor * sc.l0,
+                         sps);
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < count; ++i) {
       if (!movable[i]) continue;
       Eigen::Vector2d a = sc.viscosity * laplacian(nl, s.kind, s.v, i, kc_lap.lambda, kc_lap.n0) +
-                                motion.acceleration(t, s.x.col(i), s.v.col(i));
+                          motion.acceleration(t, s.x.col(i), s.v.col(i));
       if (les) a += sps_force(nl, s.kind, sps, i, kc.n0);  // Eq. 27's F_sps
       v_star.col(i) = s.v.col(i) + dt * a;
     }
@@ -146,9 +151,9 @@ struct Simulation::Impl {
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < count; ++i) {
       if (!movable[i]) continue;
-      s.v.col(i) = v_star.col(i) - dt / sc.density *
-                                       pressure_gradient(nl, s.kind, s.p, i, kc.n0,
-                                                         sc.gradient_correction);
+      s.v.col(i) =
+          v_star.col(i) -
+          dt / sc.density * pressure_gradient(nl, s.kind, s.p, i, kc.n0, sc.gradient_correction);
       s.x.col(i) = x_old.col(i) + dt * s.v.col(i);
     }
   }
@@ -179,10 +184,25 @@ struct Simulation::Impl {
         fail("non-finite value at particle " + std::to_string(i));
       vmax = std::max(vmax, s.v.col(i).norm());
     }
-    const double limit = 50.0 * std::sqrt(sc.gravity * layout.height);
+    const double limit = speed_limit();
     if (vmax > limit)
       fail("blow-up: speed " + std::to_string(vmax) + " m/s exceeds " + std::to_string(limit) +
            " m/s (try a smaller time.fixed_dt, time.dt_max or time.courant)");
+    for (std::size_t k = 0; k < solids.size(); ++k) check_solid(k);
+  }
+
+  // a sane bound for any particle: 50 x the speed of a wave as deep as the tank
+  double speed_limit() const {
+    return 50.0 * std::sqrt(sc.gravity * layout.height);
+  }
+
+  // the solids are advanced apart from the fluid state (fine particles, sub-stepped): the same
+  // blow-up checks on their own particles, and that none got past a tank wall (the wall contact
+  // should make that impossible; a slip would otherwise go unnoticed, as a 1 m escape once did)
+  void check_solid(std::size_t k) const {
+    const std::string why = solid_state_problem(solids[k].solid(), speed_limit());
+    if (!why.empty())
+      fail("solid " + std::to_string(k) + ": " + why + " (try a smaller time.fixed_dt)");
   }
 
   // FSI step 1 (with the explicit stage): each solid advances under its elastic and body forces;
@@ -200,8 +220,8 @@ struct Simulation::Impl {
       const auto& m = c.markers();
       marker_grad.resize(2, static_cast<Eigen::Index>(m.size()));
       for (std::size_t k = 0; k < m.size(); ++k)
-        marker_grad.col(static_cast<Eigen::Index>(k)) = pressure_gradient(nl, s.kind, s.p, m[k], kc.n0,
-                                                                  sc.gradient_correction);
+        marker_grad.col(static_cast<Eigen::Index>(k)) =
+            pressure_gradient(nl, s.kind, s.p, m[k], kc.n0, sc.gradient_correction);
       c.correct(dt, marker_grad, s);
     }
   }
@@ -238,18 +258,42 @@ struct Simulation::Impl {
 
 Simulation::Simulation(const SceneDesc& scene) : impl_(std::make_unique<Impl>(scene)) {}
 Simulation::~Simulation() = default;
-void Simulation::step() { impl_->step(); }
-double Simulation::time() const { return impl_->t; }
-double Simulation::dt() const { return impl_->dt; }
-long Simulation::steps() const { return impl_->steps; }
-double Simulation::roll_deg() const { return impl_->motion.theta(impl_->t) * 180.0 / M_PI; }
-const ParticleState& Simulation::state() const { return impl_->s; }
-const SceneDesc& Simulation::scene() const { return impl_->sc; }
-const StageTimings& Simulation::timings() const { return impl_->timings; }
-double Simulation::n0() const { return impl_->kc.n0; }
-long Simulation::wall_crossings() const { return impl_->crossings; }
-double Simulation::lambda() const { return impl_->kc.lambda; }
-int Simulation::solid_count() const { return static_cast<int>(impl_->solids.size()); }
+void Simulation::step() {
+  impl_->step();
+}
+double Simulation::time() const {
+  return impl_->t;
+}
+double Simulation::dt() const {
+  return impl_->dt;
+}
+long Simulation::steps() const {
+  return impl_->steps;
+}
+double Simulation::roll_deg() const {
+  return impl_->motion.theta(impl_->t) * 180.0 / M_PI;
+}
+const ParticleState& Simulation::state() const {
+  return impl_->s;
+}
+const SceneDesc& Simulation::scene() const {
+  return impl_->sc;
+}
+const StageTimings& Simulation::timings() const {
+  return impl_->timings;
+}
+double Simulation::n0() const {
+  return impl_->kc.n0;
+}
+long Simulation::wall_crossings() const {
+  return impl_->crossings;
+}
+double Simulation::lambda() const {
+  return impl_->kc.lambda;
+}
+int Simulation::solid_count() const {
+  return static_cast<int>(impl_->solids.size());
+}
 const ElasticSolid& Simulation::solid(int k) const {
   return impl_->solids.at(static_cast<std::size_t>(k)).solid();
 }
@@ -267,7 +311,8 @@ ParticleCounts Simulation::counts() const {
 
 Probes Simulation::probes() const {
   const auto& im = *impl_;
-  ProbeSettings ps{im.sc.l0, im.sc.density, im.kc.n0, im.sc.pressure_sensor_y, im.sc.dam_break_front};
+  ProbeSettings ps{im.sc.l0, im.sc.density, im.kc.n0, im.sc.pressure_sensor_y,
+                   im.sc.dam_break_front};
   Probes p = measure_fluid_probes(im.s, im.layout, ps);
   p.t = im.t;
   if (!im.solids.empty()) {
