@@ -56,5 +56,31 @@ TEST(CoupledStudies, SoftBaffleBreaksAtTheClampAndItsFreeEndDrops) {
   EXPECT_LT(lowest_dy, -0.1 * r.baffle_height);
 }
 
+// Issue 5: the paper's baffle (E = 4 MPa) with break_strain 0.05 survives in the paper. Here it
+// is a report, not a pass/fail on the count: measured 2026-12-16 (VALIDATION.md damage table), the
+// first bonds break at 1.49 s at the clamp, 95 by 2 s. Beam theory puts the clamp's surface strain
+// at about 3 % for the 16 mm tip amplitude; the pairwise strain of the 1 mm solid at the clamped
+// corners goes higher. What is asserted: the run goes on, breaks (if any) start at the clamp and
+// nothing leaves the tank.
+TEST(CoupledStudies, PaperBaffleWithBreakStrainReportsItsBrokenBonds) {
+  const StudyRun r =
+      run_study(scene("baffle_les.json"), {"solids.0.break_strain=0.05", "time.end=2.0"});
+  ASSERT_EQ(r.failure, "");
+  const double lowest_dy = *std::min_element(r.tip_dy.y.begin(), r.tip_dy.y.end());
+  std::printf(
+      "[damage] E = 4 MPa, break_strain 0.05: %g bonds broken by 2 s; first break %s; "
+      "lowest tip_dy %.1f mm\n",
+      r.broken.y.back(),
+      r.first_break_t < 0 ? "none"
+                          : ("at t = " + std::to_string(r.first_break_t) + " s, " +
+                             std::to_string(1e3 * r.first_break_height) + " mm above the clamp")
+                                .c_str(),
+      1e3 * lowest_dy);
+  if (r.first_break_t > 0) {
+    EXPECT_LT(r.first_break_height, 2 * 0.004);
+  }
+  EXPECT_LE(r.solid_escape, 0.0);
+}
+
 }  // namespace
 }  // namespace slosh::app
