@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "elastic_solid.h"
 #include "fsi_coupling.h"
@@ -123,18 +124,19 @@ TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
   Simulation sim(sc);
   double vmax = 0, n_min = 1e9, tip_max = 0, gap_min = 1e9, top_gap_min = 1e9, marker_gap = 1e9;
   double marker_top = 0;  // m, the top marker's centre
+  std::vector<Eigen::Index> markers;
   for (Eigen::Index i = 0; i < sim.state().size(); ++i)
-    if (sim.state().kind[static_cast<std::size_t>(i)] == Kind::Solid)
+    if (sim.state().kind[static_cast<std::size_t>(i)] == Kind::Solid) {
+      markers.push_back(i);
       marker_top = std::max(marker_top, sim.state().x(1, i));
+    }
   const double spacing = sim.solid(0).spacing();
   const Eigen::Matrix2Xd x_ref = sim.solid(0).x();
   while (sim.time() < 0.4) {
     ASSERT_NO_THROW(sim.step()) << "t = " << sim.time();
     vmax = std::max(vmax, sim.solid(0).v().colwise().norm().maxCoeff());
     const ParticleState& s = sim.state();
-    for (Eigen::Index i = 0; i < s.size(); ++i)
-      if (s.kind[static_cast<std::size_t>(i)] == Kind::Solid)
-        n_min = std::min(n_min, s.n[i] / sim.n0());
+    for (Eigen::Index m : markers) n_min = std::min(n_min, s.n[m] / sim.n0());
     tip_max = std::max(tip_max, std::abs(*sim.probes().tip_dx));
     const Eigen::Matrix2Xd& xs = sim.solid(0).x();
     for (Eigen::Index i = 0; i < s.size(); ++i) {
@@ -144,9 +146,8 @@ TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
         double& gap = x_ref(1, k) <= marker_top ? gap_min : top_gap_min;
         gap = std::min(gap, d);
       }
-      for (Eigen::Index j = 0; j < s.size(); ++j)
-        if (s.kind[static_cast<std::size_t>(j)] == Kind::Solid)
-          marker_gap = std::min(marker_gap, (s.x.col(j) - s.x.col(i)).norm());
+      for (Eigen::Index m : markers)
+        marker_gap = std::min(marker_gap, (s.x.col(m) - s.x.col(i)).norm());
     }
   }
   std::printf(
@@ -190,10 +191,11 @@ TEST(FsiCoupling, DenseFreeBlockSinksToTheFloorAndStaysInTheTank) {
                        -x.row(1).minCoeff(), x.row(1).maxCoeff() - sc.tank_height});
   }
   const double bottom = sim.solid(0).x().row(1).minCoeff();
-  std::printf("[loose block] 0.3 s in %ld steps: lowest particle %.3f mm (contact plane %.3f mm), "
-              "at the end %.3f mm; %ld wall contacts; deepest past a wall %.3f mm\n",
-              sim.steps(), 1e3 * lowest, 1e3 * gap, 1e3 * bottom, sim.solid(0).wall_contacts(),
-              1e3 * escape);
+  std::printf(
+      "[loose block] 0.3 s in %ld steps: lowest particle %.3f mm (contact plane %.3f mm), "
+      "at the end %.3f mm; %ld wall contacts; deepest past a wall %.3f mm\n",
+      sim.steps(), 1e3 * lowest, 1e3 * gap, 1e3 * bottom, sim.solid(0).wall_contacts(),
+      1e3 * escape);
   EXPECT_LE(escape, 0.0);
   EXPECT_GE(lowest, gap - 1e-12);
   EXPECT_LT(bottom, 0.25 * (block.rect.min.y())) << "the block did not reach the floor";
