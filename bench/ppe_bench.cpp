@@ -1,10 +1,15 @@
 // Pressure-solve benchmark: the PPE of the still oil tank (0.609 x 0.115 m of oil) at two
-// spacings, solved by CHOLMOD and by ICCG in the same run; writes its table into BENCHMARKS.md
-// between the ppe-bench markers. Usage: slosh_ppe_bench [--repeat N] [--no-write]
+// spacings, solved by CHOLMOD and by ICCG (incomplete Cholesky in the particles' natural order, as
+// runs use it, and in Eigen's minimum-degree order) in the same run, with the particles in their
+// lattice order and shuffled (the worst case for the natural order); writes its table into
+// BENCHMARKS.md between the ppe-bench markers. Usage: slosh_ppe_bench [--repeat N] [--no-write]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <numeric>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -22,13 +27,30 @@ using namespace slosh;
 
 struct Row {
   double l0;
+  bool shuffled;
   long unknowns, nonzeros;
-  double cholmod_ms, cg_ms;
-  int cg_iterations;
+  double cholmod_ms, cg_ms, amd_ms;
+  int cg_iterations, amd_iterations;
   double rel_diff;
 };
 
-Row measure(double l0, int repeat) {
+// the same particles in a random order (fixed seed)
+ParticleState shuffle(const ParticleState& s) {
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(s.size()));
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(12345));
+  ParticleState out;
+  out.resize(s.size());
+  for (Eigen::Index k = 0; k < s.size(); ++k) {
+    const Eigen::Index i = order[static_cast<std::size_t>(k)];
+    out.x.col(k) = s.x.col(i);
+    out.kind[static_cast<std::size_t>(k)] = s.kind[static_cast<std::size_t>(i)];
+    out.spacing[k] = s.spacing[i];
+  }
+  return out;
+}
+
+Row measure(double l0, bool shuffled, int repeat) {
   SceneDesc sc;
   sc.l0 = l0;
   sc.fluid_blocks.push_back({{0, 0}, {0.609, 0.115}});
@@ -36,6 +58,7 @@ Row measure(double l0, int repeat) {
   ParticleState s = build_particles(sc, layout);
   for (Eigen::Index i = 0; i < s.size(); ++i)  // a small compression, as after a gravity step
     if (s.kind[i] == Kind::Fluid) s.x(1, i) *= 0.999;
+  if (shuffled) s = shuffle(s);
   const KernelConstants k = reference_constants(l0, 2.1 * l0), kl = reference_constants(l0, 3.1 * l0);
   NeighbourList nl;
   nl.set_box(Eigen::Vector2d(-0.02, -0.02), Eigen::Vector2d(0.63, 0.37), k.re, kl.re);
@@ -45,22 +68,28 @@ Row measure(double l0, int repeat) {
   PpeSystem sys;
   assemble_ppe(nl, s, s.v, set, sys);
   auto chol = make_pressure_solver(PressureSolverKind::Cholmod, 1e-8);
-  auto cg = make_pressure_solver(PressureSolverKind::Cg, 1e-8);
-  Eigen::VectorXd p_chol = Eigen::VectorXd::Zero(s.size()), p_cg = p_chol;
+  auto cg = make_pressure_solver(PressureSolverKind::Cg, 1e-8, IcOrdering::Natural);
+  auto amd = make_pressure_solver(PressureSolverKind::Cg, 1e-8, IcOrdering::Amd);
+  Eigen::VectorXd p_chol = Eigen::VectorXd::Zero(s.size()), p_cg = p_chol, p_amd = p_chol;
+  // the fastest of the repeats: on a shared machine the others measure the neighbours too
   auto time_ms = [&](PressureSolver& solver, Eigen::VectorXd& p) {
-    const auto t0 = std::chrono::steady_clock::now();
+    double best = 1e300;
     for (int r = 0; r < repeat; ++r) {
       p.setZero();  // cold start: the warm start of a run only helps CG
+      const auto t0 = std::chrono::steady_clock::now();
       solve_ppe(sys, solver, p);
+      best = std::min(
+          best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
-           repeat;
+    return best;
   };
-  Row row{l0, sys.A.rows(), sys.A.nonZeros(), 0, 0, 0, 0};
+  Row row{l0, shuffled, sys.A.rows(), sys.A.nonZeros(), 0, 0, 0, 0, 0, 0};
   row.cholmod_ms = time_ms(*chol, p_chol);
   row.cg_ms = time_ms(*cg, p_cg);
   row.cg_iterations = cg->last_iterations();
-  row.rel_diff = (p_chol - p_cg).norm() / p_chol.norm();
+  row.amd_ms = time_ms(*amd, p_amd);
+  row.amd_iterations = amd->last_iterations();
+  row.rel_diff = std::max((p_chol - p_cg).norm(), (p_chol - p_amd).norm()) / p_chol.norm();
   return row;
 }
 
@@ -75,19 +104,25 @@ int main(int argc, char** argv) {
   }
   std::ostringstream table;
   table << "Rows written by bench/ppe_bench.cpp (`build/bench/slosh_ppe_bench --repeat " << repeat
-        << "`): one cold solve of the still oil tank's PPE (0.1 % compression), mean of the repeats,\n"
-        << "assembly excluded; ICCG to a relative residual of 1e-8. Both solvers in one run.\n\n"
-        << "| l0 (mm) | unknowns | nonzeros | CHOLMOD ms | ICCG ms | ICCG iterations | CG / CHOLMOD time | |p_cg - p_chol| / |p_chol| |\n"
-        << "|---|---|---|---|---|---|---|---|\n";
-  for (double l0 : {0.004, 0.002}) {
-    const Row r = measure(l0, repeat);
-    char line[256];
-    std::snprintf(line, sizeof line, "| %.0f | %ld | %ld | %.1f | %.1f | %d | %.2f | %.1e |\n",
-                  1e3 * r.l0, r.unknowns, r.nonzeros, r.cholmod_ms, r.cg_ms, r.cg_iterations,
-                  r.cg_ms / r.cholmod_ms, r.rel_diff);
-    std::fputs(line, stdout);
-    table << line;
-  }
+        << "`): one cold solve of the still oil tank's PPE (0.1 % compression), fastest of the repeats,\n"
+        << "assembly excluded; ICCG to a relative residual of 1e-8, its incomplete Cholesky factor in\n"
+        << "the particles' own order (natural, what runs use) and in Eigen's minimum-degree order (AMD,\n"
+        << "recomputed with each factorisation). Particles in the tank's lattice order, and shuffled.\n"
+        << "All solvers in one run.\n\n"
+        << "| l0 (mm) | particle order | unknowns | nonzeros | CHOLMOD ms | ICCG natural ms | iterations | ICCG AMD ms | iterations | natural / AMD time | ICCG natural / CHOLMOD time | max |p_cg - p_chol| / |p_chol| |\n"
+        << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (double l0 : {0.004, 0.002})
+    for (bool shuffled : {false, true}) {
+      const Row r = measure(l0, shuffled, repeat);
+      char line[320];
+      std::snprintf(line, sizeof line,
+                    "| %.0f | %s | %ld | %ld | %.1f | %.1f | %d | %.1f | %d | %.2f | %.2f | %.1e |\n",
+                    1e3 * r.l0, r.shuffled ? "shuffled" : "lattice", r.unknowns, r.nonzeros,
+                    r.cholmod_ms, r.cg_ms, r.cg_iterations, r.amd_ms, r.amd_iterations,
+                    r.cg_ms / r.amd_ms, r.cg_ms / r.cholmod_ms, r.rel_diff);
+      std::fputs(line, stdout);
+      table << line;
+    }
   if (!write) return 0;
   slosh::bench::write_marked_section(std::string(SLOSH_SOURCE_DIR) + "/BENCHMARKS.md", "ppe-bench",
                                      "## Pressure solve (sim/pressure_solver.*)", table.str());

@@ -23,6 +23,7 @@ class CholmodSolver final : public PressureSolver {
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt_;
 };
 
+template <class Ordering>
 class CgSolver final : public PressureSolver {
  public:
   explicit CgSolver(double tolerance) { cg_.setTolerance(tolerance); }
@@ -41,14 +42,19 @@ class CgSolver final : public PressureSolver {
 
  private:
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
-                           Eigen::IncompleteCholesky<double>>
+                           Eigen::IncompleteCholesky<double, Eigen::Lower, Ordering>>
       cg_;
 };
 
 }  // namespace
 
-std::unique_ptr<PressureSolver> make_pressure_solver(PressureSolverKind kind, double cg_tolerance) {
-  if (kind == PressureSolverKind::Cg) return std::make_unique<CgSolver>(cg_tolerance);
+std::unique_ptr<PressureSolver> make_pressure_solver(PressureSolverKind kind, double cg_tolerance,
+                                                     IcOrdering ordering) {
+  if (kind == PressureSolverKind::Cg) {
+    if (ordering == IcOrdering::Amd)
+      return std::make_unique<CgSolver<Eigen::AMDOrdering<int>>>(cg_tolerance);
+    return std::make_unique<CgSolver<Eigen::NaturalOrdering<int>>>(cg_tolerance);
+  }
   return std::make_unique<CholmodSolver>();
 }
 

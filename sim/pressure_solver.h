@@ -25,6 +25,13 @@ class PressureSolver {
   int iterations_ = 0;
 };
 
-std::unique_ptr<PressureSolver> make_pressure_solver(PressureSolverKind kind, double cg_tolerance);
+// The incomplete Cholesky factor's ordering. Natural: the particles' own order, which the tank's
+// row-by-row lattice makes nearly banded and sloshing hardly scrambles; it saves the minimum-degree
+// ordering that Eigen would otherwise recompute every step (the pattern changes with the
+// neighbours), a third of the solve's time (BENCHMARKS.md, ppe-bench).
+enum class IcOrdering { Natural, Amd };
+
+std::unique_ptr<PressureSolver> make_pressure_solver(PressureSolverKind kind, double cg_tolerance,
+                                                     IcOrdering ordering = IcOrdering::Natural);
 
 }  // namespace slosh
