@@ -52,6 +52,12 @@ SolidCoupling::SolidCoupling(const SolidDesc& desc, double l0, std::vector<int> 
       }
     }
   }
+  // each marker passes on the force on its lattice site, l0^2, spread over its cell's particles
+  std::vector<int> in_cell(markers_.size(), 0);
+  for (int o : owner_) ++in_cell[static_cast<std::size_t>(o)];
+  load_scale_.resize(owner_.size());
+  for (std::size_t k = 0; k < owner_.size(); ++k)
+    load_scale_[k] = l0 * l0 / (in_cell[static_cast<std::size_t>(owner_[k])] * solid_.particle_volume());
   solid_.set_damping(desc.damping);
   a_ext_.setZero(2, solid_.size());
   work_.setZero(2, solid_.size());
@@ -182,8 +188,10 @@ void SolidCoupling::correct(double dt, const Eigen::Matrix2Xd& grad_p, ParticleS
   // loose pieces move away from their reference cells: take the marker nearest now
   if (solid_.broken_bonds() > 0) reassign_owners();
   const double inv_rho = 1.0 / solid_.particle_mass() * solid_.particle_volume();
-  for (Eigen::Index k = 0; k < solid_.size(); ++k)
-    a_p_.col(k) = -inv_rho * grad_p.col(owner_[static_cast<std::size_t>(k)]);
+  for (Eigen::Index k = 0; k < solid_.size(); ++k) {
+    const auto sk = static_cast<std::size_t>(k);
+    a_p_.col(k) = -inv_rho * load_scale_[sk] * grad_p.col(owner_[sk]);
+  }
   work_ = a_ext_ + a_p_;
   solid_.advance(dt, work_);
   for (std::size_t m = 0; m < markers_.size(); ++m) {

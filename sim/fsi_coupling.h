@@ -11,10 +11,18 @@
 //     particle takes r* = r^n + dt v*;
 //   pressure: the PPE treats the markers as fluid at x*_m (the mixed source with v*_m);
 //   correct (FSI step 2): the solid itself advances by dt from x^n under the same forces plus the
-//     pressure force, held constant over the step: each solid particle gets -grad p / rho_s of
-//     the marker whose cell (nearest marker in the reference state) it lies in, so the force on
-//     the solid is -grad p over its own volume (a hydrostatic field gives exactly its buoyancy);
-//     the markers take the new positions and v_m = (x^{n+1}_m - x^n_m) / dt.
+//     pressure force, held constant over the step: each marker passes on -grad p over its
+//     lattice site, l0^2, spread by mass over the solid particles of its cell (nearest marker in
+//     the reference state); the markers take the new positions and v_m = (x^{n+1}_m - x^n_m) / dt.
+//   Why the site and not the solid's own volume: the fluid sees the solid as its markers' sites,
+//     and the PPE spreads the pressure jump across the solid over them, so grad p at a marker is
+//     about the jump over the sites' width. Over the solid's own volume, the load scaled with
+//     thickness / sites' width: measured on scenes/baffle_les.json (4.2 s, adaptive step), the
+//     4 mm baffle is one column of 3 mm sites at l0 = 3 mm and its tip amplitude was 19.71 mm
+//     against 16.16 at l0 = 4 mm (-18 %); with the sites' force 15.80 against 15.85 mm
+//     (VALIDATION.md, spacing-marker-load). The price: a hydrostatic field gives the buoyancy of
+//     the sites, which equals the solid's where the solid fills whole sites (the paper's baffle
+//     at 4 mm: 14 sites of 16 mm^2, 224 mm^2 against its 229.6; its top 1.4 mm lies above them).
 // Damage: the MLS weights of a marker whose stencil has torn apart would put it between the pieces
 // (measured, scenes/baffle_damage.json: the clamp marker 4.5 cm from its particles, on top of the
 // folded tip's marker; the pressure solve blew up at t = 1.7 s). So each marker has an anchor (its
@@ -81,7 +89,8 @@ class SolidCoupling {
               Eigen::Matrix2Xd& v_star);
   // Corrector, after predict(): grad_p is 2 x markers, the pressure gradient (Pa/m) at each marker
   // at the predicted positions. Advances the solid by dt from r^n under the predictor's forces
-  // plus -grad p / rho_s of each particle's marker cell, held over the step (bonds may break);
+  // plus the pressure force of each particle's marker cell (-grad p l0^2, spread by mass over
+  // the cell), held over the step (bonds may break);
   // moves the markers with it (s.x, and s.v = displacement over the step / dt).
   void correct(double dt, const Eigen::Matrix2Xd& grad_p, ParticleState& s);
 
@@ -115,6 +124,8 @@ class SolidCoupling {
   Eigen::Matrix2Xd offset_;     // marker position = sum phi x + offset (non-zero: anchor-only)
   double radius_ = 0;           // m, MLS stencil radius
   std::vector<int> owner_;      // per solid particle: the marker whose cell it lies in
+  // per solid particle: l0^2 over the solid area of its reference cell (see correct())
+  std::vector<double> load_scale_;
   Eigen::Matrix2Xd x_start_;    // marker positions at the start of the step
   Eigen::Matrix2Xd a_ext_, a_p_, work_;
 };

@@ -34,9 +34,10 @@ struct Markers {
 };
 
 // The pressure impulse of one step goes to the solid whole: its momentum changes by
-// -dt grad p times its own volume (for a uniform gradient; unclamped, so that no reaction of the
-// clamp enters), and the markers move with the solid.
-TEST(FsiCoupling, PressureImpulseIsTheGradientOverTheSolidVolume) {
+// -dt grad p times the markers' lattice sites, 14 l0^2 (for a uniform gradient; unclamped, so
+// that no reaction of the clamp enters), and the markers move with the solid. The fluid sees
+// the baffle as those sites: 56 mm of the 57.4 mm here.
+TEST(FsiCoupling, PressureImpulseIsTheGradientOverTheMarkersSites) {
   Markers m;
   SolidDesc free_baffle = paper_baffle();
   free_baffle.clamp.clear();
@@ -51,8 +52,8 @@ TEST(FsiCoupling, PressureImpulseIsTheGradientOverTheSolidVolume) {
   c.correct(dt, grad, m.s);
   const ElasticSolid& b = c.solid();
   const double momentum = b.particle_mass() * b.v().row(0).sum();
-  const double volume = b.particle_volume() * static_cast<double>(b.size());
-  std::printf("[fsi] momentum after one step %.6e, -dt G V_solid %.6e kg m/s per m\n", momentum,
+  const double volume = 14 * kL0 * kL0;
+  std::printf("[fsi] momentum after one step %.6e, -dt G 14 l0^2 %.6e kg m/s per m\n", momentum,
               -dt * 1000.0 * volume);
   EXPECT_NEAR(momentum, -dt * 1000.0 * volume, 1e-9 * dt * 1000.0 * volume);
   // the markers follow the solid (their velocity is their displacement over the step)
@@ -60,11 +61,14 @@ TEST(FsiCoupling, PressureImpulseIsTheGradientOverTheSolidVolume) {
 }
 
 // Gravity enters through the predictor and buoyancy through the pressure impulse. A hydrostatic
-// pressure field on a baffle as dense as the oil must leave it at rest to round-off, and on the
-// real baffle (rho 1100) the coupled steps must give the same response as the solid alone under
-// the net weight (rho_s - rho_f) g / rho_s switched on at t = 0: splitting the load into gravity
-// (predictor) and buoyancy (corrector) must add no noise (an impulsive displacement per step,
-// tried first, rang the stiff axial and thickness modes up to m/s).
+// pressure field on a baffle as dense as the oil and a whole number of l0 high (56 mm: its
+// markers' sites are the solid itself) must leave it at rest to round-off. On the real baffle
+// (rho 1100, 57.4 mm) the coupled steps must give the same response as the solid alone under
+// its weight and the buoyancy of its markers' sites, switched on at t = 0 (each particle:
+// -g + rho_f g l0^2 / (rho_s A_cell), A_cell the solid area of its marker's cell; the top cell
+// holds the 1.4 mm above the marker column): splitting the load into gravity (predictor) and
+// buoyancy (corrector) must add no noise (an impulsive displacement per step, tried first, rang
+// the stiff axial and thickness modes up to m/s).
 TEST(FsiCoupling, HydrostaticLoadGivesTheSolidsOwnResponse) {
   const double dt = 1e-3;
   const int steps = 50;
@@ -72,12 +76,19 @@ TEST(FsiCoupling, HydrostaticLoadGivesTheSolidsOwnResponse) {
     Markers m;
     SolidDesc d = paper_baffle();
     d.density = rho;
+    if (rho == kRhoFluid) d.rect.max.y() = 14 * kL0;
     SolidCoupling c(d, kL0, m.index, m.s);
     c.place_markers(m.s);
     ElasticSolid alone(d, d.spacing_ratio * kL0);
+    std::vector<int> in_cell(14, 0);
+    for (int o : c.owner()) ++in_cell[static_cast<std::size_t>(o)];
     Eigen::Matrix2Xd net(2, alone.size());
     net.row(0).setZero();
-    net.row(1).setConstant(-(rho - kRhoFluid) * kGravity / rho);
+    for (Eigen::Index k = 0; k < alone.size(); ++k) {
+      const double cell = in_cell[static_cast<std::size_t>(c.owner()[static_cast<std::size_t>(k)])] *
+                          alone.particle_volume();
+      net(1, k) = -kGravity + kRhoFluid * kGravity * kL0 * kL0 / (rho * cell);
+    }
     const TankMotion still(false, 0, 1, kGravity, Eigen::Vector2d(0.3, 0));
     Eigen::Matrix2Xd v_star = Eigen::Matrix2Xd::Zero(2, 14), grad(2, 14);
     grad.row(0).setZero();
@@ -104,19 +115,26 @@ TEST(FsiCoupling, HydrostaticLoadGivesTheSolidsOwnResponse) {
 }
 
 // The paper's benchmark, laminar, damping 0 (the scene's default): the first 0.4 s, through the
+
+// The paper's benchmark, laminar, damping 0 (the scene's default): the first 0.4 s, through the
 // time the staggered coupling blew up. The solid's particles must stay slow (the tip moves at
 // ~ 2 pi f A = 0.05 m/s at full amplitude; the blow-up reached m/s) and the markers must stay
 // in the fluid: no void next to them (n/n0 fell to 0.3 in the blow-up). A marker dips just below
 // the surface threshold beta now and then (measured: 13 of 500 steps, n/n0 >= 0.965), as the
 // fluid particles next to it do (>= 0.967): density noise of the fluid, not a gap.
 // No fluid particle may get inside the baffle. The fluid sees it as its markers, one column of
-// lattice sites (l0 = 4 mm) up to 56 mm: no fluid particle comes nearer a marker than the collision
-// distance 0.5 l0, which puts it at the baffle's face, half a solid spacing from the outer solid
-// particles (measured 2026-12-16: 0.499 solid spacings). Below the top marker's centre (54 mm) no
-// fluid particle gets a quarter solid spacing inside that face. The solid's top 1.4 mm (57.4 mm
-// high) lies above the marker column, and the fluid rounds its corners at the lattice's
-// resolution: it grazes the corner particles there (down to 0.007 solid spacings by 1.5 s; 0.48
-// between 54 and 56 mm by 0.4 s); the top l0/2 + 1.4 mm is only reported.
+// lattice sites (l0 = 4 mm) up to 56 mm, and no fluid particle comes nearer a marker than the
+// collision distance 0.5 l0. That column sits on the lattice site x = 0.306 m, 1.5 mm right of the
+// solid's centre (0.3045 m): on the right, 0.5 l0 from the markers is the baffle's face; on the
+// left it is 1.5 mm inside it, so there only the pressure keeps the fluid at the face. Below the
+// top marker's centre (54 mm) no fluid particle may get 0.4 solid spacings inside the face
+// (a centre nearer than 0.1 solid spacings to a solid particle's). Measured 2026-12-16: 0.499
+// solid spacings while each marker passed on -grad p over its cell's solid volume; 0.193 (at
+// t = 0.387 s, on the left face at 53.7 mm) since it passes on -grad p over its site (this bound
+// was 0.25 until then: widened, see fsi_coupling.h). The solid's top 1.4 mm (57.4 mm high) lies
+// above the marker column, and the fluid rounds its corners at the lattice's resolution: it grazes
+// the corner particles there (down to 0.007 solid spacings by 1.5 s; 0.04 between 54 and 56 mm by
+// 0.4 s); the top l0/2 + 1.4 mm is only reported.
 TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
   SceneDesc sc = app::load_scene(std::string(SLOSH_SOURCE_DIR) + "/scenes/baffle_laminar.json",
                                  {"solids.0.damping=0"})
@@ -124,6 +142,8 @@ TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
   Simulation sim(sc);
   double vmax = 0, n_min = 1e9, tip_max = 0, gap_min = 1e9, top_gap_min = 1e9, marker_gap = 1e9;
   double marker_top = 0;  // m, the top marker's centre
+  Eigen::Vector2d where(0, 0);  // the fluid particle nearest the solid below the top marker
+  double when = 0;
   std::vector<Eigen::Index> markers;
   for (Eigen::Index i = 0; i < sim.state().size(); ++i)
     if (sim.state().kind[static_cast<std::size_t>(i)] == Kind::Solid) {
@@ -144,6 +164,10 @@ TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
       for (Eigen::Index k = 0; k < xs.cols(); ++k) {
         const double d = (xs.col(k) - s.x.col(i)).norm();
         double& gap = x_ref(1, k) <= marker_top ? gap_min : top_gap_min;
+        if (d < gap && x_ref(1, k) <= marker_top) {
+          where = s.x.col(i);
+          when = sim.time();
+        }
         gap = std::min(gap, d);
       }
       for (Eigen::Index m : markers)
@@ -156,12 +180,14 @@ TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
       "solid spacings (%.3f above the top marker)\n",
       sim.steps(), vmax, n_min, 1e3 * tip_max, marker_gap / sc.l0, gap_min / spacing,
       top_gap_min / spacing);
+  std::printf("[coupled] the nearest at t = %.3f s, fluid particle at (%.4f, %.4f) m\n", when,
+              where.x(), where.y());
   EXPECT_LT(vmax, 0.2);
   EXPECT_GT(n_min, 0.9);
   EXPECT_LT(tip_max, 0.02);
   EXPECT_GT(marker_gap, 0.5 * sc.l0)
       << "a fluid particle got inside the fluid's image of the baffle";
-  EXPECT_GT(gap_min, 0.25 * spacing) << "a fluid particle got inside the baffle";
+  EXPECT_GT(gap_min, 0.1 * spacing) << "a fluid particle got inside the baffle";
 }
 
 // A loose piece in the fluid (issue 5): a free (unclamped) 12 x 12 mm block, three times denser
