@@ -19,7 +19,7 @@
 //     about the jump over the sites' width. Over the solid's own volume, the load scaled with
 //     thickness / sites' width: measured on scenes/baffle_les.json (4.2 s, adaptive step), the
 //     4 mm baffle is one column of 3 mm sites at l0 = 3 mm and its tip amplitude was 19.71 mm
-//     against 16.16 at l0 = 4 mm (-18 %); with the sites' force 15.80 against 15.85 mm
+//     against 16.16 at l0 = 4 mm (-18 %); with the sites' force 15.19 against 15.38 mm
 //     (VALIDATION.md, spacing-marker-load). The price: a hydrostatic field gives the buoyancy of
 //     the sites, which equals the solid's where the solid fills whole sites (the paper's baffle
 //     at 4 mm: 14 sites of 16 mm^2, 224 mm^2 against its 229.6; its top 1.4 mm lies above them).
