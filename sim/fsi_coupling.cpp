@@ -57,7 +57,8 @@ SolidCoupling::SolidCoupling(const SolidDesc& desc, double l0, std::vector<int> 
   for (int o : owner_) ++in_cell[static_cast<std::size_t>(o)];
   load_scale_.resize(owner_.size());
   for (std::size_t k = 0; k < owner_.size(); ++k)
-    load_scale_[k] = l0 * l0 / (in_cell[static_cast<std::size_t>(owner_[k])] * solid_.particle_volume());
+    load_scale_[k] =
+        l0 * l0 / (in_cell[static_cast<std::size_t>(owner_[k])] * solid_.particle_volume());
   solid_.set_damping(desc.damping);
   a_ext_.setZero(2, solid_.size());
   work_.setZero(2, solid_.size());

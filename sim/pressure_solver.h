@@ -28,7 +28,8 @@ class PressureSolver {
 // The incomplete Cholesky factor's ordering. Natural: the particles' own order, which the tank's
 // row-by-row lattice makes nearly banded and sloshing hardly scrambles; it saves the minimum-degree
 // ordering that Eigen would otherwise recompute every step (the pattern changes with the
-// neighbours), a third of the solve's time (BENCHMARKS.md, ppe-bench).
+// neighbours): a cold solve in lattice order took 0.52-0.91 of the AMD one's time
+// (BENCHMARKS.md, ppe-bench).
 enum class IcOrdering { Natural, Amd };
 
 std::unique_ptr<PressureSolver> make_pressure_solver(PressureSolverKind kind, double cg_tolerance,

@@ -115,8 +115,6 @@ TEST(FsiCoupling, HydrostaticLoadGivesTheSolidsOwnResponse) {
 }
 
 // The paper's benchmark, laminar, damping 0 (the scene's default): the first 0.4 s, through the
-
-// The paper's benchmark, laminar, damping 0 (the scene's default): the first 0.4 s, through the
 // time the staggered coupling blew up. The solid's particles must stay slow (the tip moves at
 // ~ 2 pi f A = 0.05 m/s at full amplitude; the blow-up reached m/s) and the markers must stay
 // in the fluid: no void next to them (n/n0 fell to 0.3 in the blow-up). A marker dips just below
