@@ -140,6 +140,7 @@ struct RunRecord {
   double n0 = 0, lambda = 0;
   long snapshots = 0, probe_rows = 0;
   long wall_crossings = 0;  // fluid particles put back inside the walls: should stay 0
+  std::vector<std::string> warnings;
   std::string render = "pending";
 
   json to_json() const {
@@ -164,6 +165,7 @@ struct RunRecord {
                       {"wall", counts.wall + counts.dummy},
                       {"dummy", counts.dummy}};
     j["wall_crossings"] = wall_crossings;
+    j["warnings"] = warnings;
     j["n0"] = n0;
     j["lambda"] = lambda;
     j["threads"] = threads;
@@ -236,6 +238,9 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   rec.n0 = sim->n0();
   rec.lambda = sim->lambda();
   rec.render = options.render ? "pending" : "skipped";
+  rec.warnings = sim->warnings();
+  for (const std::string& w : rec.warnings)
+    log << "slosh: warning: " << scene.file << ": " << w << '\n';
   const fs::path run_json = dir / "run.json";
   auto save_record = [&]() { write_atomic(run_json, rec.to_json().dump(2) + "\n"); };
 

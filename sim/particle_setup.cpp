@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -57,7 +58,8 @@ ParticleState build_particles(const SceneDesc& sc, TankLayout& layout) {
       if (layer == 0) continue;
       const double x = (i + 0.5) * l0, y = (j + 0.5) * l0;
       add(x, y, layer == 1 ? Kind::Wall : Kind::Dummy);
-      if (layer == 1 && i == nx && j >= 0 && j < ny) layout.right_wall.push_back(static_cast<int>(pos.size()) - 1);
+      if (layer == 1 && i == nx && j >= 0 && j < ny)
+        layout.right_wall.push_back(static_cast<int>(pos.size()) - 1);
     }
 
   // interior lattice: extra walls, solid markers, fluid
@@ -102,9 +104,30 @@ ParticleState build_particles(const SceneDesc& sc, TankLayout& layout) {
     }
   for (std::size_t k = 0; k < sc.solids.size(); ++k)
     if (layout.solid_markers[k].empty())
-      throw std::invalid_argument("key \"solids." + std::to_string(k) +
-                                  "\": thinner than one fluid spacing l0 (it holds no lattice site)");
-  if (fluid == 0) throw std::invalid_argument("key \"fluid.blocks\": no fluid particle in the tank");
+      throw std::invalid_argument(
+          "key \"solids." + std::to_string(k) +
+          "\": thinner than one fluid spacing l0 (it holds no lattice site)");
+  for (std::size_t k = 0; k < sc.solids.size(); ++k) {
+    const Rect& r = sc.solids[k].rect;
+    const int d = r.max.x() - r.min.x() <= r.max.y() - r.min.y() ? 0 : 1;  // across the thickness
+    double lo = 1e30, hi = -1e30;
+    for (int m : layout.solid_markers[k]) {
+      lo = std::min(lo, pos[static_cast<std::size_t>(m)](d) - 0.5 * l0);
+      hi = std::max(hi, pos[static_cast<std::size_t>(m)](d) + 0.5 * l0);
+    }
+    if (std::abs(lo - r.min(d)) > 1e-3 * l0 || std::abs(hi - r.max(d)) > 1e-3 * l0) {
+      char msg[400];
+      std::snprintf(msg, sizeof msg,
+                    "key \"solids.%zu\": the fluid sees this solid %.2f mm thick from %c = %.4f "
+                    "to %.4f m (the lattice cells its rectangle holds at l0 = %g m), the solid is "
+                    "%.2f mm thick from %.4f to %.4f m: put its faces on multiples of l0",
+                    k, 1e3 * (hi - lo), d == 0 ? 'x' : 'y', lo, hi, l0, 1e3 * (r.max(d) - r.min(d)),
+                    r.min(d), r.max(d));
+      layout.warnings.emplace_back(msg);
+    }
+  }
+  if (fluid == 0)
+    throw std::invalid_argument("key \"fluid.blocks\": no fluid particle in the tank");
 
   ParticleState s;
   s.resize(static_cast<Eigen::Index>(pos.size()));

@@ -3,8 +3,12 @@
 // particles near the wall see a full number density), extra wall rectangles, and a marker
 // particle (Kind::Solid) on each lattice site inside a solid, through which the fluid sees it.
 // The tank interior is round(width/l0) x round(height/l0) lattice cells.
+// The fluid sees a solid as its sites' cells: a solid whose faces across its thickness (its
+// shorter side) are not cell faces is seen thicker, thinner or shifted, and carries the pressure
+// of that image (fsi_coupling.h); build_particles says so in layout.warnings.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "particles.h"
@@ -18,6 +22,7 @@ struct TankLayout {
   double still_level = 0;        // m, top of the highest fluid block's lattice rows
   std::vector<int> right_wall;   // wall particles of the right wall's first layer, by height
   std::vector<std::vector<int>> solid_markers;  // per solid: its marker particles
+  std::vector<std::string> warnings;  // geometry that runs but that the user should know of
 };
 
 // Throws std::invalid_argument when the geometry is impossible (names the scene key).

@@ -305,6 +305,9 @@ double Simulation::n0() const {
 long Simulation::wall_crossings() const {
   return impl_->crossings;
 }
+const std::vector<std::string>& Simulation::warnings() const {
+  return impl_->layout.warnings;
+}
 double Simulation::lambda() const {
   return impl_->kc.lambda;
 }

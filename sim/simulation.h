@@ -5,6 +5,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "particles.h"
 #include "probes.h"
@@ -54,6 +55,8 @@ class Simulation {
   double n0() const;
   // Fluid particles that reached a tank wall's inner face and were put back (should stay 0).
   long wall_crossings() const;
+  // What the set-up found questionable but ran with (a solid the fluid sees shifted or resized).
+  const std::vector<std::string>& warnings() const;
   double lambda() const;
   // The scene's solids (in `solids` order) at their own spacing, for probes and tests.
   int solid_count() const;

@@ -20,8 +20,8 @@ inline SceneDesc oil_tank() {
 // The paper's bottom-clamped rubber baffle at mid-tank (DESIGN.md section 2), Young's modulus E.
 inline SolidDesc paper_baffle(double E = 4.0e6) {
   SolidDesc d;
-  d.rect.min = {0.3025, 0.0};
-  d.rect.max = {0.3065, 0.0574};
+  d.rect.min = {0.304, 0.0};
+  d.rect.max = {0.308, 0.0574};
   d.density = 1100;
   d.youngs_modulus = E;
   d.poisson_ratio = 0.49;

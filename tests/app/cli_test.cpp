@@ -1,7 +1,7 @@
 // The real `slosh` binary: exit statuses, messages and the run directory contract (DESIGN.md 4).
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -28,8 +28,8 @@ std::string quote(const std::string& s) {  // single quotes for /bin/sh
 
 Result slosh(const std::string& args) {
   Result r;
-  const std::string cmd = "cd " + quote(SLOSH_SOURCE_DIR) + " && " + quote(SLOSH_BINARY) + " " +
-                          args + " 2>&1";
+  const std::string cmd =
+      "cd " + quote(SLOSH_SOURCE_DIR) + " && " + quote(SLOSH_BINARY) + " " + args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   if (!pipe) return r;
   char buf[4096];
@@ -53,7 +53,8 @@ class Cli : public ::testing::Test {
     ASSERT_TRUE(fs::exists(SLOSH_BINARY)) << "slosh not built: " << SLOSH_BINARY;
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     // a space in the path: run directories with spaces must work
-    dir_ = fs::temp_directory_path() / ("slosh cli " + std::string(info->name()) + " " + std::to_string(getpid()));
+    dir_ = fs::temp_directory_path() /
+           ("slosh cli " + std::string(info->name()) + " " + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -89,6 +90,25 @@ TEST_F(Cli, BadSceneExitsTwoNamingFileAndKey) {
   EXPECT_FALSE(fs::exists(dir_ / "out"));
 }
 
+// A solid whose faces are not the lattice's cell faces runs, and says how the fluid sees it.
+TEST_F(Cli, SolidOffTheLatticeRunsWithAWarning) {
+  const fs::path scene = dir_ / "offset.json";
+  std::ofstream(scene) << R"({"time": {"end": 0.004}, "tank": {"width": 0.1, "height": 0.08},
+    "fluid": {"density": 1000, "viscosity": 1e-6, "blocks": [{"min": [0, 0], "max": [0.1, 0.04]}]},
+    "solids": [{"min": [0.05, 0], "max": [0.054, 0.02], "clamp": ["bottom"]}]})";
+  const fs::path out = dir_ / "out";
+  const Result r =
+      slosh("run " + quote(scene.string()) + " --no-render --out " + quote(out.string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: " + scene.string() + ": key \"solids.0\""), std::string::npos)
+      << r.output;
+  const json run = json::parse(read(out / "run.json"));
+  ASSERT_EQ(run["warnings"].size(), 1u);
+  EXPECT_NE(run["warnings"][0].get<std::string>().find("from x = 0.0480 to 0.0520 m"),
+            std::string::npos)
+      << run["warnings"];
+}
+
 TEST_F(Cli, MissingSceneAndUnknownSetExitTwo) {
   Result r = slosh("run scenes/no_such_scene.json --no-render");
   EXPECT_EQ(r.status, 2) << r.output;
@@ -103,8 +123,9 @@ TEST_F(Cli, MissingSceneAndUnknownSetExitTwo) {
 
 TEST_F(Cli, ShortHydrostaticRunWritesTheContract) {
   const fs::path out = dir_ / "run dir";
-  const Result r = slosh("run scenes/hydrostatic.json --set time.end=0.02 --no-render --threads 2 --out " +
-                         quote(out.string()));
+  const Result r =
+      slosh("run scenes/hydrostatic.json --set time.end=0.02 --no-render --threads 2 --out " +
+            quote(out.string()));
   ASSERT_EQ(r.status, 0) << r.output;
 
   const json run = json::parse(read(out / "run.json"));
@@ -123,6 +144,7 @@ TEST_F(Cli, ShortHydrostaticRunWritesTheContract) {
   EXPECT_GT(run["particles"]["wall"].get<long>(), 0);
   EXPECT_GT(run["n0"].get<double>(), 0);
   EXPECT_GT(run["lambda"].get<double>(), 0);
+  EXPECT_TRUE(run["warnings"].empty()) << run["warnings"];
 
   std::ifstream probes(out / "probes.csv");
   std::string header, line;
@@ -145,14 +167,17 @@ TEST_F(Cli, ShortHydrostaticRunWritesTheContract) {
 
 TEST_F(Cli, DamBreakWritesFrontColumn) {
   const fs::path out = dir_ / "dam";
-  const Result r = slosh("run scenes/dam_break.json --set time.end=0.005 --set resolution.l0=0.008 "
-                         "--no-render --out " + quote(out.string()));
+  const Result r = slosh(
+      "run scenes/dam_break.json --set time.end=0.005 --set resolution.l0=0.008 "
+      "--no-render --out " +
+      quote(out.string()));
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream probes(out / "probes.csv");
   std::string header;
   std::getline(probes, header);
-  EXPECT_EQ(header, "t,roll_deg,tip_dx,tip_dy,wave_right,wave_left,p_right,broken_bonds,"
-                    "kinetic_energy,front_x");
+  EXPECT_EQ(header,
+            "t,roll_deg,tip_dx,tip_dy,wave_right,wave_left,p_right,broken_bonds,"
+            "kinetic_energy,front_x");
 }
 
 TEST_F(Cli, RenderOfAMissingRunFails) {
@@ -163,8 +188,10 @@ TEST_F(Cli, RenderOfAMissingRunFails) {
 TEST_F(Cli, SimulationFailureExitsThreeAndKeepsTheRun) {
   // a 20 ms step throws the dam-break column out of the tank within a few steps
   const fs::path out = dir_ / "fail";
-  const Result r = slosh("run scenes/dam_break.json --set time.fixed_dt=0.02 --set resolution.l0=0.01 "
-                         "--no-render --out " + quote(out.string()));
+  const Result r = slosh(
+      "run scenes/dam_break.json --set time.fixed_dt=0.02 --set resolution.l0=0.01 "
+      "--no-render --out " +
+      quote(out.string()));
   ASSERT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("failed at t = "), std::string::npos) << r.output;
   const json run = json::parse(read(out / "run.json"));
@@ -183,8 +210,10 @@ TEST_F(Cli, SimulationFailureExitsThreeAndKeepsTheRun) {
 #ifdef SLOSH_WITH_RENDER
 TEST_F(Cli, RunRendersFramesAndVideo) {
   const fs::path out = dir_ / "rendered";
-  const Result r = slosh("run scenes/hydrostatic.json --set time.end=0.04 --set render.width=160 "
-                         "--set render.height=90 --out " + quote(out.string()));
+  const Result r = slosh(
+      "run scenes/hydrostatic.json --set time.end=0.04 --set render.width=160 "
+      "--set render.height=90 --out " +
+      quote(out.string()));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(out / "frames" / "frame_000000.png")) << r.output;
   EXPECT_TRUE(fs::exists(out / "frames" / "frame_000001.png")) << r.output;  // t = 0, 1/30 s

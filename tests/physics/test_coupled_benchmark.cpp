@@ -85,8 +85,9 @@ TEST(FsiCoupling, HydrostaticLoadGivesTheSolidsOwnResponse) {
     Eigen::Matrix2Xd net(2, alone.size());
     net.row(0).setZero();
     for (Eigen::Index k = 0; k < alone.size(); ++k) {
-      const double cell = in_cell[static_cast<std::size_t>(c.owner()[static_cast<std::size_t>(k)])] *
-                          alone.particle_volume();
+      const double cell =
+          in_cell[static_cast<std::size_t>(c.owner()[static_cast<std::size_t>(k)])] *
+          alone.particle_volume();
       net(1, k) = -kGravity + kRhoFluid * kGravity * kL0 * kL0 / (rho * cell);
     }
     const TankMotion still(false, 0, 1, kGravity, Eigen::Vector2d(0.3, 0));
@@ -122,24 +123,22 @@ TEST(FsiCoupling, HydrostaticLoadGivesTheSolidsOwnResponse) {
 // fluid particles next to it do (>= 0.967): density noise of the fluid, not a gap.
 // No fluid particle may get inside the baffle. The fluid sees it as its markers, one column of
 // lattice sites (l0 = 4 mm) up to 56 mm, and no fluid particle comes nearer a marker than the
-// collision distance 0.5 l0. That column sits on the lattice site x = 0.306 m, 1.5 mm right of the
-// solid's centre (0.3045 m): on the right, 0.5 l0 from the markers is the baffle's face; on the
-// left it is 1.5 mm inside it, so there only the pressure keeps the fluid at the face. Below the
-// top marker's centre (54 mm) no fluid particle may get 0.4 solid spacings inside the face
-// (a centre nearer than 0.1 solid spacings to a solid particle's). Measured 2026-12-16: 0.499
-// solid spacings while each marker passed on -grad p over its cell's solid volume; 0.193 (at
-// t = 0.387 s, on the left face at 53.7 mm) since it passes on -grad p over its site (this bound
-// was 0.25 until then: widened, see fsi_coupling.h). The solid's top 1.4 mm (57.4 mm high) lies
-// above the marker column, and the fluid rounds its corners at the lattice's resolution: it grazes
-// the corner particles there (down to 0.007 solid spacings by 1.5 s; 0.04 between 54 and 56 mm by
-// 0.4 s); the top l0/2 + 1.4 mm is only reported.
+// collision distance 0.5 l0. The baffle's faces lie on the lattice's cell faces (x = 0.304 and
+// 0.308 m), so the column is the solid's own width and 0.5 l0 from it is the baffle's face: below
+// the top marker's centre (54 mm) no fluid centre may come nearer a solid particle than half a
+// solid spacing (the outer particles' distance to the face). Measured 2026-12-16: 1.436 solid
+// spacings. (With the baffle at x = 0.3025-0.3065 m, its column sat 1.5 mm right of the solid's
+// centre, and a fluid centre came to 0.193 spacings on the left face, where only the pressure kept
+// it out.) The solid's top 1.4 mm (57.4 mm high) lies above the marker column, and the fluid rounds
+// its corners at the lattice's resolution: it grazes the corner particles there; the top l0/2 +
+// 1.4 mm is only reported.
 TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
   SceneDesc sc = app::load_scene(std::string(SLOSH_SOURCE_DIR) + "/scenes/baffle_laminar.json",
                                  {"solids.0.damping=0"})
                      .desc;
   Simulation sim(sc);
   double vmax = 0, n_min = 1e9, tip_max = 0, gap_min = 1e9, top_gap_min = 1e9, marker_gap = 1e9;
-  double marker_top = 0;  // m, the top marker's centre
+  double marker_top = 0;        // m, the top marker's centre
   Eigen::Vector2d where(0, 0);  // the fluid particle nearest the solid below the top marker
   double when = 0;
   std::vector<Eigen::Index> markers;
@@ -185,7 +184,7 @@ TEST(CoupledBenchmark, BaffleWithoutDampingRunsStably) {
   EXPECT_LT(tip_max, 0.02);
   EXPECT_GT(marker_gap, 0.5 * sc.l0)
       << "a fluid particle got inside the fluid's image of the baffle";
-  EXPECT_GT(gap_min, 0.1 * spacing) << "a fluid particle got inside the baffle";
+  EXPECT_GT(gap_min, 0.5 * spacing) << "a fluid particle got inside the baffle";
 }
 
 // A loose piece in the fluid (issue 5): a free (unclamped) 12 x 12 mm block, three times denser

@@ -40,7 +40,7 @@ TEST(ElasticSolid, LatticeAndConstants) {
   }
   for (Eigen::Index g = 0; g < s.clamp_size(); ++g) EXPECT_LT(s.clamp_x()(1, g), d.rect.min.y());
   // tip at the middle of the top side
-  EXPECT_NEAR(s.tip_rest_position().x(), 0.3045, 1e-12);
+  EXPECT_NEAR(s.tip_rest_position().x(), 0.306, 1e-12);
   EXPECT_NEAR(s.tip_rest_position().y(), 0.0574, 1e-12);
   EXPECT_NEAR((s.tip_position() - s.tip_rest_position()).norm(), 0.0, 1e-12);
 }

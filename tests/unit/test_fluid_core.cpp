@@ -15,6 +15,7 @@
 #include "pressure_solver.h"
 #include "smagorinsky.h"
 #include "tank_motion.h"
+#include "test_scenes.h"
 
 namespace slosh {
 namespace {
@@ -304,6 +305,32 @@ TEST(ParticleSetup, WallsDummiesAndImpossibleGeometry) {
   EXPECT_NEAR(layout.still_level, 0.04, 1e-12);
   sc.fluid_blocks[0].max = Eigen::Vector2d(0.09, 0.04);
   EXPECT_THROW(build_particles(sc, layout), std::invalid_argument);
+}
+
+// The fluid sees a solid as the cells of the lattice sites inside it: the paper's baffle, its
+// faces on cell faces at l0 = 4 mm, is seen as itself; at 3 mm as two 3 mm columns (6 mm), and
+// 1.5 mm to the left it was seen 1.5 mm off its centre. Both run, with a warning naming the key.
+TEST(ParticleSetup, WarnsWhenTheFluidSeesASolidThickerOrShifted) {
+  SceneDesc sc = oil_tank();
+  sc.solids = {paper_baffle()};
+  TankLayout layout;
+  build_particles(sc, layout);
+  EXPECT_TRUE(layout.warnings.empty());
+  EXPECT_EQ(layout.solid_markers[0].size(), 14u);
+  sc.l0 = 0.003;
+  layout = {};
+  build_particles(sc, layout);
+  ASSERT_EQ(layout.warnings.size(), 1u);
+  EXPECT_NE(layout.warnings[0].find("solids.0"), std::string::npos) << layout.warnings[0];
+  EXPECT_NE(layout.warnings[0].find("6.00 mm thick"), std::string::npos) << layout.warnings[0];
+  sc.l0 = 0.004;
+  sc.solids[0].rect.min.x() -= 0.0015;
+  sc.solids[0].rect.max.x() -= 0.0015;
+  layout = {};
+  build_particles(sc, layout);
+  ASSERT_EQ(layout.warnings.size(), 1u);
+  EXPECT_NE(layout.warnings[0].find("from x = 0.3040 to 0.3080 m"), std::string::npos)
+      << layout.warnings[0];
 }
 
 }  // namespace
