@@ -102,12 +102,11 @@ ParticleState build_particles(const SceneDesc& sc, TankLayout& layout) {
         break;
       }
     }
-  for (std::size_t k = 0; k < sc.solids.size(); ++k)
+  for (std::size_t k = 0; k < sc.solids.size(); ++k) {
     if (layout.solid_markers[k].empty())
       throw std::invalid_argument(
           "key \"solids." + std::to_string(k) +
           "\": thinner than one fluid spacing l0 (it holds no lattice site)");
-  for (std::size_t k = 0; k < sc.solids.size(); ++k) {
     const Rect& r = sc.solids[k].rect;
     const int d = r.max.x() - r.min.x() <= r.max.y() - r.min.y() ? 0 : 1;  // across the thickness
     double lo = 1e30, hi = -1e30;

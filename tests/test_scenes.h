@@ -17,7 +17,8 @@ inline SceneDesc oil_tank() {
   return sc;
 }
 
-// The paper's bottom-clamped rubber baffle at mid-tank (DESIGN.md section 2), Young's modulus E.
+// The paper's bottom-clamped rubber baffle (DESIGN.md section 2), Young's modulus E, as in
+// scenes/baffle_laminar.json: 1.5 mm right of mid-tank, its faces on the 4, 2 and 1 mm lattices.
 inline SolidDesc paper_baffle(double E = 4.0e6) {
   SolidDesc d;
   d.rect.min = {0.304, 0.0};
