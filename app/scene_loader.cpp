@@ -209,6 +209,14 @@ std::vector<KeySpec> make_schema() {
   add("pressure.gamma", KeyType::Number, d.pressure_gamma, "", "Eq. 34 relaxation gamma").lo =
       ge(0);
   {
+    KeySpec& k = add("pressure.relaxation_time", KeyType::Number, nullptr, "s",
+                     "Eq. 34 with gamma = min(1, dt / relaxation_time) in each step, so that the "
+                     "density term does not depend on the step (the paper's gamma 0.01 at 4e-5 s "
+                     "is 0.004 s); null = the fixed pressure.gamma");
+    k.nullable = true;
+    k.lo = gt(0);
+  }
+  {
     KeySpec& k = add("pressure.relaxation", KeyType::Number, d.pressure_relaxation, "",
                      "scale of the Eq. 8 density source (0.2 as in Koshizuka's sample code)");
     k.lo = gt(0);
@@ -781,6 +789,8 @@ SceneDesc to_scene_desc(const json& r) {
   d.pressure_source =
       r["pressure"]["source"] == "mixed" ? PressureSource::Mixed : PressureSource::Density;
   d.pressure_gamma = r["pressure"]["gamma"];
+  if (!r["pressure"]["relaxation_time"].is_null())
+    d.pressure_relaxation_time = r["pressure"]["relaxation_time"].get<double>();
   d.pressure_relaxation = r["pressure"]["relaxation"];
   d.gradient_correction = r["pressure"]["gradient_correction"];
   d.surface_offset = r["pressure"]["surface_offset"];

@@ -50,7 +50,8 @@ PpeSettings ppe_settings(const SceneDesc& sc, const KernelConstants& k, const Ke
   set.lambda = k_lap.lambda;
   set.beta = sc.beta;
   set.source = sc.pressure_source;
-  set.gamma = sc.pressure_gamma;
+  set.gamma = sc.pressure_relaxation_time ? std::min(1.0, dt / *sc.pressure_relaxation_time)
+                                          : sc.pressure_gamma;
   set.relaxation = sc.pressure_relaxation;
   set.surface_offset = sc.surface_offset * sc.l0;
   return set;

@@ -6,6 +6,8 @@
 //   Eq. 8:  rhs_i = -alpha rho/dt^2 (n*_i - n0)/n0, alpha the relaxation of Koshizuka's sample
 //           code (without it the density error of each step returns as velocity noise ~ l0/dt)
 //   Eq. 34: rhs_i =  rho/dt div(v*)_i - gamma rho/dt^2 (n*_i - n0)/n0
+//           each step removes a fraction gamma of the compression, a rate gamma/dt per second;
+//           with a relaxation time tau (scene) gamma = min(1, dt/tau) holds that rate at 1/tau
 // Negative pressures are clipped to zero after the solve (no tension in the particle fluid).
 // Surface value: a surface particle's centre lies l0/2 inside the fluid's edge, so p = 0 imposed
 // on it puts the free surface l0/2 too low (a still tank then reads rho g l0/2 short everywhere,

@@ -69,6 +69,9 @@ struct SceneDesc {
   double filter_width_factor = 1.0;  // Delta = factor * l0
   PressureSource pressure_source = PressureSource::Density;
   double pressure_gamma = 0.01;  // Eq. 34 relaxation
+  // Eq. 34 with gamma = dt / tau in each step: the density term then relaxes the compression at a
+  // rate 1/tau whatever the step (a fixed gamma relaxes it at gamma/dt per second); unset: gamma
+  std::optional<double> pressure_relaxation_time;
   double pressure_relaxation = 0.2;  // Eq. 8 source scale (Koshizuka's sample code uses 0.2)
   // pressure gradient with the corrective matrix (false: d/n0); with it the still tank stays flat
   // and the free-decay period matches linear theory (test_fluid_validation.cpp)

@@ -112,6 +112,7 @@ TEST_F(Loader, DefaultsFilledAndConsistentWithSceneDesc) {
   EXPECT_DOUBLE_EQ(d.fluid_blocks[0].max.y(), 0.1);
   EXPECT_FALSE(d.tank_moving);
   EXPECT_FALSE(d.fixed_dt.has_value());
+  EXPECT_FALSE(d.pressure_relaxation_time.has_value());
   EXPECT_EQ(d.gravity, def.gravity);
   EXPECT_EQ(d.l0, def.l0);
   EXPECT_EQ(d.re_factor, def.re_factor);
@@ -165,7 +166,7 @@ TEST_F(Loader, MotionWaveAndEnums) {
   doc["fluid"]["surface_wave"] = {{"amplitude", 0.002}, {"mode", 2}};
   doc["time"]["fixed_dt"] = 3e-5;
   doc["turbulence"] = {{"model", "smagorinsky"}, {"cs", 0.15}};
-  doc["pressure"] = {{"source", "mixed"}, {"solver", "cg"}};
+  doc["pressure"] = {{"source", "mixed"}, {"solver", "cg"}, {"relaxation_time", 0.004}};
   const auto d = load_scene(write("m.json", doc)).desc;
   EXPECT_TRUE(d.tank_moving);
   EXPECT_EQ(d.roll_amplitude_deg, 3);
@@ -178,6 +179,8 @@ TEST_F(Loader, MotionWaveAndEnums) {
   EXPECT_EQ(d.smagorinsky_cs, 0.15);
   EXPECT_EQ(d.pressure_source, slosh::PressureSource::Mixed);
   EXPECT_EQ(d.pressure_solver, slosh::PressureSolverKind::Cg);
+  ASSERT_TRUE(d.pressure_relaxation_time.has_value());
+  EXPECT_EQ(*d.pressure_relaxation_time, 0.004);
 }
 
 TEST_F(Loader, ExtendsChainOverridesRecursivelyAndReplacesLists) {

@@ -227,6 +227,19 @@ TEST(PressurePoisson, CholmodAndCgGiveTheSamePressure) {
   EXPECT_GT(cg->last_iterations(), 1);
 }
 
+// a relaxation time replaces the fixed gamma by dt / tau (capped at 1), whatever the source
+TEST(PressurePoisson, RelaxationTimeScalesGammaWithTheStep) {
+  SceneDesc sc = small_tank();
+  const KernelConstants k = reference_constants(sc.l0, 2.1 * sc.l0);
+  const KernelConstants kl = reference_constants(sc.l0, 3.1 * sc.l0);
+  sc.pressure_gamma = 0.01;
+  EXPECT_EQ(ppe_settings(sc, k, kl, 4e-4).gamma, 0.01);
+  sc.pressure_relaxation_time = 0.004;
+  EXPECT_DOUBLE_EQ(ppe_settings(sc, k, kl, 4e-5).gamma, 0.01);
+  EXPECT_DOUBLE_EQ(ppe_settings(sc, k, kl, 4e-4).gamma, 0.1);
+  EXPECT_EQ(ppe_settings(sc, k, kl, 0.01).gamma, 1.0);
+}
+
 // p = 0 belongs on the fluid's edge, l0/2 above the top row's centres: on a flat surface under
 // gravity the top row takes rho g l0/2 (the hydrostatic value there); walls keep p = 0
 TEST(PressurePoisson, SurfaceParticlesTakeTheHydrostaticValueHalfASpacingDown) {
