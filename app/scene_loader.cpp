@@ -206,8 +206,9 @@ std::vector<KeySpec> make_schema() {
       d.pressure_source == PressureSource::Mixed ? "mixed" : "density", "",
       "PPE source: \"density\" (Eq. 8) or \"mixed\" (divergence + density, Eq. 34)")
       .choices = {"density", "mixed"};
-  add("pressure.gamma", KeyType::Number, d.pressure_gamma, "", "Eq. 34 relaxation gamma").lo =
-      ge(0);
+  add("pressure.gamma", KeyType::Number, d.pressure_gamma, "",
+      "Eq. 34 relaxation gamma; not used while pressure.relaxation_time is set")
+      .lo = ge(0);
   {
     KeySpec& k = add("pressure.relaxation_time", KeyType::Number, nullptr, "s",
                      "Eq. 34 with gamma = min(1, dt / relaxation_time) in each step, so that the "
