@@ -64,7 +64,10 @@ StudyMeasures measure(const StudyRun& run, double t0) {
     m.tip_amplitude = half_range(tip);
     m.tip_mean = mean(tip);
     m.tip_peak_hz = spectral_peak(tip, 0.2, 5.0);
-    if (run.excitation_hz > 0) m.tip_forced_amplitude = harmonic_amplitude(tip, run.excitation_hz);
+    if (run.excitation_hz > 0) {
+      m.tip_forced_amplitude = harmonic_amplitude(tip, run.excitation_hz);
+      m.tip_period_amplitude = period_half_range(tip, 1 / run.excitation_hz);
+    }
   }
   const Series wave = run.wave_right.after(t0);
   if (!wave.y.empty()) {

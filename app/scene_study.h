@@ -33,6 +33,7 @@ StudyRun run_study(const std::string& file, const std::vector<std::string>& sets
 struct StudyMeasures {
   double tip_amplitude = 0, tip_mean = 0, tip_peak_hz = 0;  // m, m, Hz
   double tip_forced_amplitude = 0;  // m, the tip's harmonic at the excitation frequency
+  double tip_period_amplitude = 0;  // m, half the tip's range in each roll period, averaged
   double wave_right_max = 0, wave_right_amplitude = 0;  // m
   double p_right_max = 0, p_right_noise = 0;            // Pa (noise: rms minus a 50 ms mean)
 };

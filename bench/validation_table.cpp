@@ -105,7 +105,8 @@ std::string header(const Options& o, const std::string& what, double start) {
   if (start >= 0)
     s << ", measures from t = " << start
       << " s on (every step sampled; amplitude = half the peak-to-peak range; at the forcing = "
-         "amplitude of the least-squares fit of a sine at the roll's frequency; peak = largest "
+         "amplitude of the least-squares fit of a sine at the roll's frequency; per period = half "
+         "the range within each whole roll period, averaged; peak = largest "
          "Fourier peak of tip_dx in 0.2-5 Hz; noise = rms of p_right minus its 50 ms moving "
          "average)";
   s << ".\n\n";
@@ -116,16 +117,18 @@ std::string header(const Options& o, const std::string& what, double start) {
 std::string row(const std::string& name, const StudyRun& r, const StudyMeasures& m) {
   std::ostringstream s;
   s << "| " << name << " | " << fmt("%.2f", 1e3 * m.tip_amplitude) << " | "
-    << fmt("%.2f", 1e3 * m.tip_forced_amplitude) << " | " << fmt("%.2f", 1e3 * m.tip_mean) << " | "
+    << fmt("%.2f", 1e3 * m.tip_forced_amplitude) << " | "
+    << fmt("%.2f", 1e3 * m.tip_period_amplitude) << " | " << fmt("%.2f", 1e3 * m.tip_mean) << " | "
     << fmt("%.3f", m.tip_peak_hz) << " | " << fmt("%.2f", 1e3 * m.wave_right_max) << " | "
     << fmt("%.1f", m.p_right_max) << " | " << fmt("%.2f", m.p_right_noise) << " | " << r.steps
     << " | " << fmt("%.0f", r.wall_s) << " | " << status(r) << " |\n";
   return s.str();
 }
 const char* kRowHead =
-    "| run | tip amplitude (mm) | tip at the forcing (mm) | tip mean (mm) | tip peak (Hz) | "
-    "max wave_right (mm) | max p_right (Pa) | p_right noise (Pa) | steps | wall (s) | status |\n"
-    "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    "| run | tip amplitude (mm) | tip at the forcing (mm) | tip per period (mm) | tip mean (mm) | "
+    "tip peak (Hz) | max wave_right (mm) | max p_right (Pa) | p_right noise (Pa) | steps | wall (s) | "
+    "status |\n"
+    "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 
 double change(double a, double b) {
   return b != 0 ? 100 * (a / b - 1) : NAN;
@@ -328,7 +331,7 @@ void convergence_study(const Options& o) {
     write(o, section, heading, s.str() + "\n(running)\n");
   });
   const std::size_t dts = o.dts.size();
-  // the same summary for both amplitude measures
+  // the same summary for each amplitude measure
   auto changes = [&](const char* what, double StudyMeasures::*amplitude) {
     s << "\n" << what << " change against the finest step (" << o.dts.back() << "): ";
     for (std::size_t k = 0; k < dts; ++k)
@@ -346,6 +349,7 @@ void convergence_study(const Options& o) {
   };
   changes("Tip amplitude", &StudyMeasures::tip_amplitude);
   changes("Tip amplitude at the forcing", &StudyMeasures::tip_forced_amplitude);
+  changes("Tip amplitude per roll period", &StudyMeasures::tip_period_amplitude);
   write(o, section, heading, s.str());
 }
 

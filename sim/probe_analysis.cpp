@@ -36,6 +36,23 @@ double half_range(const Series& s) {
   return 0.5 * (*hi - *lo);
 }
 
+double period_half_range(const Series& s, double period) {
+  if (s.t.empty() || !(period > 0)) return 0;
+  double sum = 0;
+  int periods = 0;
+  std::size_t k = 0;
+  const double slack = 1e-3 * period;  // a record that ends a round-off short of a whole period
+  for (double t0 = s.t.front(); t0 + period <= s.t.back() + slack; t0 += period, ++periods) {
+    double lo = s.y[k], hi = s.y[k];
+    for (; k < s.t.size() && s.t[k] < t0 + period; ++k) {
+      lo = std::min(lo, s.y[k]);
+      hi = std::max(hi, s.y[k]);
+    }
+    sum += 0.5 * (hi - lo);
+  }
+  return periods > 0 ? sum / periods : 0;
+}
+
 double mean(const Series& s) {
   if (s.y.empty()) return 0;
   double sum = 0;

@@ -45,6 +45,19 @@ TEST(ProbeAnalysis, HarmonicAmplitudeLeavesOutTheOtherFrequencies) {
   EXPECT_THROW(harmonic_amplitude(Series{}, 1.0), std::invalid_argument);
 }
 
+TEST(ProbeAnalysis, PeriodHalfRangeIsNotSetByOneExtremeCycle) {
+  // 3 cycles of amplitude 1 at 0.714 Hz; the second cycle's crest is 1.6 instead
+  const Series s = sampled(4.2 + 0.3, [](double t) {
+    const double base = std::sin(2 * M_PI * t / 1.4);
+    return t > 1.4 && t < 2.1 ? 1.6 * base : base;
+  });
+  EXPECT_NEAR(half_range(s), 1.3, 0.01);
+  EXPECT_NEAR(period_half_range(s, 1.4), (1 + 1.3 + 1) / 3, 0.01);  // the 0.3 s tail left out
+  EXPECT_NEAR(period_half_range(s.before(2.8 - 1e-4), 1.4), (1 + 1.3) / 2, 0.01);
+  EXPECT_EQ(period_half_range(s.before(1.0), 1.4), 0);
+  EXPECT_EQ(period_half_range(s, 0), 0);
+}
+
 TEST(ProbeAnalysis, MovingAverageNoiseSeesOnlyTheFastPart) {
   const Series smooth = sampled(3.0, [](double t) { return 1000 * std::sin(2 * M_PI * t / 1.4); });
   // a sine minus its centred average over w: A sin(omega t) (1 - sin(x)/x), x = omega w / 2
