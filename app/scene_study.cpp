@@ -8,7 +8,8 @@
 
 namespace slosh::app {
 
-StudyRun run_study(const std::string& file, const std::vector<std::string>& sets) {
+StudyRun run_study(const std::string& file, const std::vector<std::string>& sets,
+                   const StudyProgress& progress, double progress_every_s) {
   StudyRun out;
   out.label = file;
   for (const auto& s : sets) out.label += " --set " + s;
@@ -21,9 +22,17 @@ StudyRun run_study(const std::string& file, const std::vector<std::string>& sets
     const auto x0 = sim.solid(0).x0();
     out.baffle_height = x0.row(1).maxCoeff() - x0.row(1).minCoeff();
   }
+  auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  double next_report = progress_every_s;
   try {
     while (sim.time() < scene.desc.t_end - 1e-12) {
       sim.step();
+      if (progress && wall() >= next_report) {
+        progress(sim.time(), scene.desc.t_end, wall());
+        next_report += progress_every_s;
+      }
       const Probes p = sim.probes();
       const double t = sim.time();
       if (p.tip_dx) out.tip_dx.add(t, *p.tip_dx);
@@ -51,7 +60,7 @@ StudyRun run_study(const std::string& file, const std::vector<std::string>& sets
   } catch (const SimulationError& e) {
     out.failure = e.what();
   }
-  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.wall_s = wall();
   out.steps = sim.steps();
   out.simulated_s = sim.time();
   return out;

@@ -3,6 +3,7 @@
 // the measures of VALIDATION.md 9-13. A run that fails keeps what it measured up to the failure.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,11 @@ struct StudyRun {
 };
 
 // file: a scene path; sets: --set overrides (time.end among them, or the scene's own end).
-StudyRun run_study(const std::string& file, const std::vector<std::string>& sets = {});
+// progress, if given, is called every progress_every_s of wall time with (simulated s, end s,
+// wall s so far): the long convergence runs take an hour.
+using StudyProgress = std::function<void(double, double, double)>;
+StudyRun run_study(const std::string& file, const std::vector<std::string>& sets = {},
+                   const StudyProgress& progress = {}, double progress_every_s = 300);
 
 // The measures after the start-up (t >= t0), for the tables and the tests.
 struct StudyMeasures {

@@ -78,15 +78,19 @@ void write_series(const std::string& dir, const StudyRun& r) {
 StudyRun run(const std::string& file, std::vector<std::string> sets, const Options& o) {
   sets.push_back("time.end=" + fmt("%g", o.end));
   sets.insert(sets.end(), o.sets.begin(), o.sets.end());
-  std::cerr << "running " << file;
-  for (const auto& s : sets) std::cerr << " --set " << s;
-  std::cerr << " ..." << std::flush;
-  StudyRun r = run_study(scene(file), sets);
-  r.label = "scenes/" + file;
-  for (const auto& set : sets) r.label += " --set " + set;
+  std::string label = "scenes/" + file;
+  for (const auto& set : sets) label += " --set " + set;
+  // one insertion per line: with --jobs > 1 the runs report from their own threads
+  std::cerr << "running " + label + "\n";
+  StudyRun r = run_study(scene(file), sets, [&](double t, double t_end, double wall_s) {
+    std::cerr << "  " + label + ": t = " + fmt("%.2f", t) + " of " + fmt("%g", t_end) + " s after " +
+                     fmt("%.0f", wall_s / 60) + " min\n";
+  });
+  r.label = label;
   if (!o.series.empty()) write_series(o.series, r);
-  std::cerr << " " << r.steps << " steps, " << fmt("%.0f", r.wall_s) << " s"
-            << (r.failure.empty() ? "" : "; FAILED: " + r.failure) << "\n";
+  std::cerr << "done " + label + ": " + std::to_string(r.steps) + " steps, " +
+                   fmt("%.0f", r.wall_s) + " s" +
+                   (r.failure.empty() ? "" : "; FAILED: " + r.failure) + "\n";
   return r;
 }
 
