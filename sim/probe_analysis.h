@@ -19,13 +19,13 @@ struct Series {
 
 // Half the peak-to-peak range.
 double half_range(const Series& s);
+double mean(const Series& s);
 
 // The mean over the whole periods from the first sample on (a tail shorter than a period is left
 // out) of half the peak-to-peak range within each; 0 without a whole period. Unlike half_range it
 // is not set by one extreme event (a bore's single hit on the baffle), and unlike
 // harmonic_amplitude it keeps what the other frequencies add to each cycle.
 double period_half_range(const Series& s, double period);
-double mean(const Series& s);
 
 // Frequency (Hz) of the largest peak of the Hann-windowed Fourier amplitude of s minus its mean,
 // searched in [f_lo, f_hi] on a grid of df and refined by a parabola through the top three.
