@@ -67,9 +67,9 @@ Row measure(double l0, bool shuffled, int repeat) {
   const PpeSettings set = ppe_settings(sc, k, kl, 1e-3);
   PpeSystem sys;
   assemble_ppe(nl, s, s.v, set, sys);
-  auto chol = make_pressure_solver(PressureSolverKind::Cholmod, 1e-8);
-  auto cg = make_pressure_solver(PressureSolverKind::Cg, 1e-8, IcOrdering::Natural);
-  auto amd = make_pressure_solver(PressureSolverKind::Cg, 1e-8, IcOrdering::Amd);
+  auto chol = make_pressure_solver(PressureSolverKind::Cholmod, sc.cg_tolerance);
+  auto cg = make_pressure_solver(PressureSolverKind::Cg, sc.cg_tolerance, IcOrdering::Natural);
+  auto amd = make_pressure_solver(PressureSolverKind::Cg, sc.cg_tolerance, IcOrdering::Amd);
   Eigen::VectorXd p_chol = Eigen::VectorXd::Zero(s.size()), p_cg = p_chol, p_amd = p_chol;
   // the fastest of the repeats: on a shared machine the others measure the neighbours too
   auto time_ms = [&](PressureSolver& solver, Eigen::VectorXd& p) {
@@ -105,7 +105,8 @@ int main(int argc, char** argv) {
   std::ostringstream table;
   table << "Rows written by bench/ppe_bench.cpp (`build/bench/slosh_ppe_bench --repeat " << repeat
         << "`): one cold solve of the still oil tank's PPE (0.1 % compression), fastest of the repeats,\n"
-        << "assembly excluded; ICCG to a relative residual of 1e-8, its incomplete Cholesky factor in\n"
+        << "assembly excluded; ICCG to a relative residual of " << SceneDesc{}.cg_tolerance
+        << " (the scenes' default), its incomplete Cholesky factor in\n"
         << "the particles' own order (natural, what runs use) and in Eigen's minimum-degree order (AMD,\n"
         << "recomputed with each factorisation). Particles in the tank's lattice order, and shuffled.\n"
         << "All solvers in one run.\n\n"
