@@ -79,8 +79,8 @@ struct SceneDesc {
   // in l0: p = 0 lies this far outside the surface particles' centres (0: on them, Eq. 11)
   double surface_offset = 0.5;
   PressureSolverKind pressure_solver = PressureSolverKind::Cg;  // ICCG: 2-3x faster here (BENCHMARKS.md)
-  // 1e-8 biased the tip's range at fixed small steps (+7 % at 1e-4 s); 1e-9 to 1e-11 and CHOLMOD
-  // agree within 2 % (VALIDATION.md 'cg-tolerance')
+  // at 1e-8 the tip's range at a fixed 1e-4 s lay 7 % off 1e-9 and 1e-10; at the adaptive step
+  // 1e-9 to 1e-11 and CHOLMOD agree within 3 % (VALIDATION.md 'cg-tolerance')
   double cg_tolerance = 1e-10;
   double collision_distance = 0.5;   // in units of l0 (Eqs. 28-31)
   double collision_restitution = 0.2;
