@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "state_io.h"
+
 namespace slosh {
 
 namespace {
@@ -697,5 +699,17 @@ std::string solid_state_problem(const ElasticSolid& b, double speed_limit) {
            std::to_string(speed_limit) + " m/s: " + where(worst);
   return "";
 }
+
+template <class Self, class Archive>
+void ElasticSolid::state_fields(Self& self, Archive& a) {
+  a(self.opt_, self.x_, self.v_, self.row_, self.col_, self.gw_, self.gc_, self.mir_, self.gm_,
+    self.xr_, self.hc_, self.fa_, self.sumg_, self.w_, self.r0_, self.ls_, self.weak_, self.L_,
+    self.clamp_R_, self.clamp_t_, self.broken_all_, self.broken_free_, self.broken_total_,
+    self.flag_, self.wall_contacts_, self.piece_contacts_);
+  a(self.walls_.enabled, self.walls_.lo, self.walls_.hi, self.walls_.gap, self.walls_.restitution);
+}
+
+void ElasticSolid::save_state(StateWriter& w) const { state_fields(*this, w); }
+void ElasticSolid::load_state(StateReader& r) { state_fields(*this, r); }
 
 }  // namespace slosh

@@ -65,6 +65,9 @@
 
 namespace slosh {
 
+class StateWriter;
+class StateReader;
+
 enum class SolidMaterial { NeoHookean, StVenantKirchhoff };
 // Gradient operator G_ij in F_i = sum_j (x_j - x_i) G_ij^T:
 //   Linear: G_ij = V L_i grad W_ij (first-order consistent kernel-gradient correction);
@@ -167,6 +170,11 @@ class ElasticSolid {
   Eigen::Vector2d tip_rest_position() const { return tip_X_; }
   Eigen::Vector2d tip_position() const;
 
+  // Checkpoints (state_io.h): everything a run changes (positions, velocities, bonds, damage);
+  // load_state expects a solid built from the same description.
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
+
   double kinetic_energy() const;  // J per metre of depth, free particles
   // J per metre of depth: sum V Psi(F) over the stress-carrying free particles plus the weak-pair
   // springs (the hourglass term is not counted)
@@ -211,6 +219,8 @@ class ElasticSolid {
   Eigen::Matrix2d clamp_R_ = Eigen::Matrix2d::Identity();  // rigid placement of the clamp
   Eigen::Vector2d clamp_t_ = Eigen::Vector2d::Zero();
   void update_ghosts();
+  template <class Self, class Archive>
+  static void state_fields(Self& self, Archive& a);
   std::vector<Eigen::Matrix2d> L_;
   std::vector<int> broken_all_;  // per particle (all)
   Eigen::VectorXi broken_free_;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "state_io.h"
+
 namespace slosh {
 
 SolidCoupling::SolidCoupling(const SolidDesc& desc, double l0, std::vector<int> markers,
@@ -200,6 +202,22 @@ void SolidCoupling::correct(double dt, const Eigen::Matrix2Xd& grad_p, ParticleS
     s.x.col(i) = marker_position(m, solid_.x());
     s.v.col(i) = (s.x.col(i) - x_start_.col(static_cast<Eigen::Index>(m))) / dt;
   }
+}
+
+template <class Self, class Archive>
+void SolidCoupling::state_fields(Self& self, Archive& a) {
+  a(self.off_, self.idx_, self.phi_, self.detached_, self.offset_, self.owner_, self.load_scale_,
+    self.x_start_, self.a_ext_, self.a_p_);
+}
+
+void SolidCoupling::save_state(StateWriter& w) const {
+  solid_.save_state(w);
+  state_fields(*this, w);
+}
+
+void SolidCoupling::load_state(StateReader& r) {
+  solid_.load_state(r);
+  state_fields(*this, r);
 }
 
 }  // namespace slosh

@@ -94,6 +94,10 @@ class SolidCoupling {
   // moves the markers with it (s.x, and s.v = displacement over the step / dt).
   void correct(double dt, const Eigen::Matrix2Xd& grad_p, ParticleState& s);
 
+  // Checkpoints (state_io.h): the solid and what its damage changed here (stencils, cells).
+  void save_state(StateWriter& w) const;
+  void load_state(StateReader& r);
+
   const ElasticSolid& solid() const { return solid_; }
   const std::vector<int>& markers() const { return markers_; }
   // marker cell of each solid particle (index into markers()): the nearest marker in the
@@ -111,6 +115,8 @@ class SolidCoupling {
   // half a solid spacing since the reference state, re-fits those markers; true if any changed
   bool detach_torn_stencils();
   void reassign_owners();  // owner_ <- nearest marker at x_start_ (current solid positions)
+  template <class Self, class Archive>
+  static void state_fields(Self& self, Archive& a);
 
   ElasticSolid solid_;
   ElasticSolid pred_;  // predictor copy

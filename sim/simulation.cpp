@@ -14,6 +14,7 @@
 #include "pressure_poisson.h"
 #include "pressure_solver.h"
 #include "smagorinsky.h"
+#include "state_io.h"
 #include "tank_motion.h"
 
 namespace slosh {
@@ -271,7 +272,39 @@ struct Simulation::Impl {
     check_state();
     dt = choose_dt();
   }
+
+  // what carries from one step to the next; the rest (neighbours, v*, the PPE) is rebuilt in step()
+  template <class Self, class Archive>
+  static void state_fields(Self& self, Archive& a) {
+    auto& st = self.s;
+    a(st.x, st.v, st.p, st.n, st.kind, st.spacing, st.stress, st.broken, self.movable, self.mass);
+    a(self.t, self.dt, self.steps, self.crossings, self.timings);
+  }
 };
+
+namespace {
+constexpr char kStateMagic[] = "slosh-state-1";
+}
+
+void Simulation::save_state(std::ostream& out) const {
+  StateWriter w(out);
+  w(std::string(kStateMagic), static_cast<long>(impl_->solids.size()));
+  Impl::state_fields(*impl_, w);
+  for (const auto& c : impl_->solids) c.save_state(w);
+}
+
+void Simulation::load_state(std::istream& in, const std::string& what) {
+  StateReader r(in, what);
+  std::string magic;
+  long solids = 0;
+  r(magic, solids);
+  if (magic != kStateMagic) r.fail("not a slosh checkpoint (or of another version)");
+  if (solids != static_cast<long>(impl_->solids.size()))
+    r.fail(std::to_string(solids) + " solids where the scene has " +
+           std::to_string(impl_->solids.size()) + " (another scene?)");
+  Impl::state_fields(*impl_, r);
+  for (auto& c : impl_->solids) c.load_state(r);
+}
 
 Simulation::Simulation(const SceneDesc& scene) : impl_(std::make_unique<Impl>(scene)) {}
 Simulation::~Simulation() = default;

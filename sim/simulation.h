@@ -2,6 +2,7 @@
 // roll of Eq. 32 enters as fictitious body forces (tank_motion.h).
 #pragma once
 
+#include <iosfwd>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -39,6 +40,12 @@ class Simulation {
   Simulation& operator=(const Simulation&) = delete;
 
   void step();  // advances by dt(); throws SimulationError
+
+  // Checkpoints: the state between two steps, binary (state_io.h). load_state() on a simulation
+  // built from the same scene continues bitwise as the saved one would have; it throws
+  // std::runtime_error naming `what` (the file) when the data do not fit this scene.
+  void save_state(std::ostream& out) const;
+  void load_state(std::istream& in, const std::string& what);
 
   double time() const;
   double dt() const;  // the step the next step() will take

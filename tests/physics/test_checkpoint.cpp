@@ -1,0 +1,93 @@
+// Checkpoints (Simulation::save_state / load_state, state_io.h): a run resumed from its saved
+// state continues bitwise as the uninterrupted run, also after bonds broke (the damage changes
+// the solid's bonds and the coupling's stencils), and a checkpoint of another scene is refused.
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "elastic_solid.h"
+#include "scene_loader.h"
+#include "simulation.h"
+
+namespace slosh {
+namespace {
+
+// the damage scene with bonds that break under the baffle's own weight in its first steps
+SceneDesc breaking_baffle() {
+  return app::load_scene(SLOSH_SOURCE_DIR "/scenes/baffle_damage.json",
+                         {"solids.0.break_strain=2e-4", "time.dt_max=5e-4"})
+      .desc;
+}
+
+void expect_same(const Simulation& a, const Simulation& b) {
+  EXPECT_EQ(a.steps(), b.steps());
+  EXPECT_EQ(a.time(), b.time());
+  EXPECT_EQ(a.dt(), b.dt());
+  EXPECT_TRUE(a.state().x == b.state().x);
+  EXPECT_TRUE(a.state().v == b.state().v);
+  EXPECT_TRUE(a.state().p == b.state().p);
+  ASSERT_EQ(a.solid_count(), b.solid_count());
+  for (int k = 0; k < a.solid_count(); ++k) {
+    EXPECT_TRUE(a.solid(k).x() == b.solid(k).x());
+    EXPECT_TRUE(a.solid(k).v() == b.solid(k).v());
+    EXPECT_EQ(a.solid(k).broken_bonds(), b.solid(k).broken_bonds());
+    EXPECT_EQ(a.solid(k).intact_bonds(), b.solid(k).intact_bonds());
+  }
+  EXPECT_EQ(a.probes().tip_dx, b.probes().tip_dx);
+  EXPECT_EQ(a.probes().p_right, b.probes().p_right);
+}
+
+TEST(Checkpoint, ResumedRunIsBitwiseTheUninterruptedOneAfterBondsBroke) {
+  const SceneDesc sc = breaking_baffle();
+  Simulation whole(sc);
+  for (int k = 0; k < 15; ++k) whole.step();
+  ASSERT_GT(whole.solid(0).broken_bonds(), 0) << "the test needs bonds broken before the save";
+  const int broken_at_save = whole.solid(0).broken_bonds();
+  std::stringstream saved;
+  whole.save_state(saved);
+  for (int k = 0; k < 15; ++k) whole.step();
+  EXPECT_GT(whole.solid(0).broken_bonds(), broken_at_save) << "and more breaking after it";
+
+  Simulation resumed(sc);
+  resumed.load_state(saved, "saved state");
+  EXPECT_EQ(resumed.steps(), 15);
+  for (int k = 0; k < 15; ++k) resumed.step();
+  expect_same(whole, resumed);
+}
+
+std::string load_error(const SceneDesc& into, const std::string& data) {
+  Simulation sim(into);
+  std::istringstream in(data);
+  try {
+    sim.load_state(in, "ck.bin");
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Checkpoint, RefusesAnotherSceneAndATruncatedFile) {
+  const SceneDesc sc = breaking_baffle();
+  Simulation sim(sc);
+  sim.step();
+  std::ostringstream saved;
+  sim.save_state(saved);
+  const std::string data = saved.str();
+
+  SceneDesc no_solid = sc;
+  no_solid.solids.clear();
+  EXPECT_NE(load_error(no_solid, data).find("ck.bin: 1 solids where the scene has 0"),
+            std::string::npos);
+  SceneDesc finer = sc;
+  finer.l0 = 0.005;
+  EXPECT_NE(load_error(finer, data).find("another scene?"), std::string::npos);
+  EXPECT_NE(load_error(sc, data.substr(0, data.size() / 2)).find("ck.bin: ends early"),
+            std::string::npos);
+  EXPECT_NE(load_error(sc, "garbage").find("ck.bin:"), std::string::npos);
+  EXPECT_EQ(load_error(sc, data), "");
+}
+
+}  // namespace
+}  // namespace slosh
