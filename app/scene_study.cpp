@@ -4,17 +4,31 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "checkpoint.h"
 #include "elastic_solid.h"
 #include "simulation.h"
 
 namespace slosh::app {
+namespace {
+
+// what a checkpoint keeps of the run beside the simulation
+template <class Run, class Archive>
+void study_fields(Run& r, Archive& a) {
+  for (auto* s : {&r.tip_dx, &r.tip_dy, &r.wave_right, &r.p_right, &r.broken, &r.front_x})
+    a(s->t, s->y);
+  a(r.wall_s, r.first_break_t, r.first_break_height, r.solid_escape);
+}
+
+}  // namespace
 
 StudyRun run_study(const std::string& file, const std::vector<std::string>& sets,
-                   const StudyProgress& progress, double progress_every_s) {
+                   const StudyProgress& progress, double progress_every_s,
+                   const std::string& checkpoint) {
   StudyRun out;
   out.label = file;
   for (const auto& s : sets) out.label += " --set " + s;
@@ -30,11 +44,18 @@ StudyRun run_study(const std::string& file, const std::vector<std::string>& sets
     const auto x0 = sim.solid(0).x0();
     out.baffle_height = x0.row(1).maxCoeff() - x0.row(1).minCoeff();
   }
+  const std::string identity = checkpoint.empty() ? "" : checkpoint_identity(scene);
+  double wall_before = 0;  // s, of the part before the checkpoint
+  if (!checkpoint.empty() &&
+      read_checkpoint(checkpoint, identity, sim, [&](StateReader& r) { study_fields(out, r); })) {
+    wall_before = out.wall_s;
+    out.resumed_from_s = sim.time();
+  }
   auto wall = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   auto record_totals = [&] {
-    out.wall_s = wall();
+    out.wall_s = wall_before + wall();
     out.steps = sim.steps();
     out.simulated_s = sim.time();
   };
@@ -66,11 +87,13 @@ StudyRun run_study(const std::string& file, const std::vector<std::string>& sets
           if (b.broken_per_particle()[k] > 0) lowest = std::min(lowest, b.x0()(1, k) - bottom);
         out.first_break_height = lowest;
       }
-      if (progress && wall() >= next_report) {
+      if ((progress || !checkpoint.empty()) && wall() >= next_report) {
         record_totals();
-        progress(out, scene.desc.t_end);
+        if (!checkpoint.empty())
+          write_checkpoint(checkpoint, identity, sim, [&](StateWriter& w) { study_fields(out, w); });
+        if (progress) progress(out, scene.desc.t_end);
         // from now, not from the missed report: a paused run reports once, not in a burst
-        next_report = out.wall_s + progress_every_s;
+        next_report = wall() + progress_every_s;
       }
     }
   } catch (const SimulationError& e) {
@@ -78,6 +101,7 @@ StudyRun run_study(const std::string& file, const std::vector<std::string>& sets
   }
   record_totals();
   out.wall_crossings = sim.wall_crossings();
+  if (!checkpoint.empty()) std::filesystem::remove(checkpoint);  // only a stopped run keeps one
   return out;
 }
 

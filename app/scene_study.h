@@ -29,15 +29,21 @@ struct StudyRun {
   double solid_escape = 0;         // m, deepest any solid particle got past a tank wall (0: none)
   double excitation_hz = 0;        // the roll's frequency (0: the tank does not roll)
   long wall_crossings = 0;         // fluid particles the wall correction had to put back
+  double resumed_from_s = -1;      // s, where a checkpoint resumed the run; -1: from the start
 };
 
 // file: a scene path; sets: --set overrides (time.end among them, or the scene's own end).
 // progress, if given, is called every progress_every_s of wall time with the run so far (its
 // samples, steps, simulated_s and wall_s up to date) and the end time (s): the long convergence
 // runs take hours, and a caller can save their samples before the run ends.
+// checkpoint, if not empty, is a file (checkpoint.h): the run saves its state and samples there
+// at every progress report, a run that finds it resumes from it (resumed_from_s says where; the
+// wall time counts both parts) and a run that ends removes it. Throws std::runtime_error for a
+// checkpoint of another scene.
 using StudyProgress = std::function<void(const StudyRun& so_far, double t_end)>;
 StudyRun run_study(const std::string& file, const std::vector<std::string>& sets = {},
-                   const StudyProgress& progress = {}, double progress_every_s = 300);
+                   const StudyProgress& progress = {}, double progress_every_s = 300,
+                   const std::string& checkpoint = {});
 
 // The measures after the start-up (t >= t0), for the tables and the tests.
 struct StudyMeasures {

@@ -47,6 +47,7 @@ struct Options {
   std::string out = std::string(SLOSH_SOURCE_DIR) + "/VALIDATION.md";
   std::vector<std::string> sets;  // --set overrides for every run (after each run's own)
   std::string series;  // a directory for each run's per-step tip_dx, wave_right, p_right (CSV)
+  std::string checkpoints;  // a directory for each run's checkpoint (resumed when found)
   std::string command;
 };
 
@@ -62,11 +63,16 @@ std::string fmt(const char* f, double v) {
 
 // the samples behind a table row, so other measures can be taken later without rerunning;
 // rewritten at each progress report, so a run that is stopped keeps its samples up to there
-void write_series(const std::string& dir, const std::string& label, const StudyRun& r) {
+// a run's files in DIR: its label with every character but letters, digits and '.' as '_'
+std::string run_file(const std::string& dir, const std::string& label, const std::string& ext) {
   std::string name;
   for (char c : label) name += std::isalnum(static_cast<unsigned char>(c)) || c == '.' ? c : '_';
   std::filesystem::create_directories(dir);
-  const std::string path = dir + "/" + name + ".csv";
+  return dir + "/" + name + ext;
+}
+
+void write_series(const std::string& dir, const std::string& label, const StudyRun& r) {
+  const std::string path = run_file(dir, label, ".csv");
   std::ofstream f(path);
   f << "# " << label << "\nt,tip_dx,wave_right,p_right\n";
   f.precision(9);
@@ -85,11 +91,20 @@ StudyRun run(const std::string& file, std::vector<std::string> sets, const Optio
   for (const auto& set : sets) label += " --set " + set;
   // one insertion per line: with --jobs > 1 the runs report from their own threads
   std::cerr << "running " + label + "\n";
-  StudyRun r = run_study(scene(file), sets, [&](const StudyRun& so_far, double t_end) {
-    if (!o.series.empty()) write_series(o.series, label, so_far);
-    std::cerr << "  " + label + ": t = " + fmt("%.2f", so_far.simulated_s) + " of " +
-                     fmt("%g", t_end) + " s after " + fmt("%.0f", so_far.wall_s / 60) + " min\n";
-  });
+  const std::string ck = o.checkpoints.empty() ? "" : run_file(o.checkpoints, label, ".ckpt");
+  if (!ck.empty() && std::filesystem::exists(ck))
+    std::cerr << "  " + label + ": resuming from " + ck + "\n";
+  StudyRun r = run_study(
+      scene(file), sets,
+      [&](const StudyRun& so_far, double t_end) {
+        if (!o.series.empty()) write_series(o.series, label, so_far);
+        std::cerr << "  " + label + ": t = " + fmt("%.2f", so_far.simulated_s) + " of " +
+                         fmt("%g", t_end) + " s after " + fmt("%.0f", so_far.wall_s / 60) +
+                         " min\n";
+      },
+      300, ck);
+  if (r.resumed_from_s >= 0)
+    std::cerr << "  " + label + ": resumed at t = " + fmt("%.4f", r.resumed_from_s) + " s\n";
   r.label = label;
   if (!o.series.empty()) write_series(o.series, label, r);
   std::cerr << "done " + label + ": " + std::to_string(r.steps) + " steps, " +
@@ -526,6 +541,10 @@ int main(int argc, char** argv) {
   app.add_option("--series", o.series,
                  "write each run's per-step tip_dx, wave_right, p_right to DIR/RUN.csv (also at each "
                  "progress line, so a stopped run keeps its samples)");
+  app.add_option("--checkpoint", o.checkpoints,
+                 "save each run's state to DIR/RUN.ckpt at every progress line (5 min); a run "
+                 "that finds its file resumes from it (bitwise; wall times then add both parts), "
+                 "a run that ends removes it");
   app.add_option("--out", o.out, "the Markdown file that receives the tables")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);

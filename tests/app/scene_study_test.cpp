@@ -34,6 +34,50 @@ TEST(SceneStudy, ReportsProgressAndStopsAtTheEnd) {
   EXPECT_EQ(r.wave_right.t.size(), times.size());
 }
 
+// A study stopped after its checkpoint (here: by its progress callback, as a kill would) resumes
+// from it and gives the samples of the uninterrupted run; the checkpoint is gone at the end, and
+// one of other settings is refused.
+TEST(SceneStudy, ResumesFromItsCheckpointAsIfItHadNotStopped) {
+  const std::string file = std::string(SLOSH_SOURCE_DIR) + "/scenes/baffle_les.json";
+  const std::vector<std::string> sets{"time.end=0.006", "time.fixed_dt=2e-4"};
+  const auto ck = std::filesystem::temp_directory_path() / "slosh_study_checkpoint_test.bin";
+  std::filesystem::remove(ck);
+  const auto whole = slosh::app::run_study(file, sets);
+  ASSERT_TRUE(whole.failure.empty()) << whole.failure;
+  EXPECT_EQ(whole.resumed_from_s, -1);
+
+  struct Stop {};
+  int reports = 0;
+  try {
+    slosh::app::run_study(
+        file, sets,
+        [&](const slosh::app::StudyRun&, double) {
+          if (++reports == 12) throw Stop{};
+        },
+        0, ck.string());
+    FAIL() << "not stopped";
+  } catch (const Stop&) {
+  }
+  ASSERT_TRUE(std::filesystem::exists(ck));
+  try {  // the same scene with another viscosity is not this run
+    slosh::app::run_study(file, {"time.end=0.006", "time.fixed_dt=2e-4", "fluid.viscosity=1e-5"},
+                          {}, 300, ck.string());
+    FAIL() << "another scene's checkpoint was taken";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("another scene"), std::string::npos) << e.what();
+  }
+
+  const auto resumed = slosh::app::run_study(file, sets, {}, 300, ck.string());
+  ASSERT_TRUE(resumed.failure.empty()) << resumed.failure;
+  EXPECT_NEAR(resumed.resumed_from_s, 12 * 2e-4, 1e-12);
+  EXPECT_EQ(resumed.steps, whole.steps);
+  EXPECT_EQ(resumed.tip_dx.t, whole.tip_dx.t);
+  EXPECT_EQ(resumed.tip_dx.y, whole.tip_dx.y);
+  EXPECT_EQ(resumed.wave_right.y, whole.wave_right.y);
+  EXPECT_EQ(resumed.p_right.y, whole.p_right.y);
+  EXPECT_FALSE(std::filesystem::exists(ck));
+}
+
 // a front moving at constant speed: z/L = 1 + t*, so every point's error is z / z_ref - 1 exactly
 TEST(SceneStudy, ComparesTheFrontAtTheReferenceTimes) {
   slosh::app::StudyRun run;

@@ -1,0 +1,31 @@
+// Checkpoint files: a run's state saved now and then, so that a long run that was stopped (a
+// session's time limit, a killed job) resumes where it stopped, bitwise as if it had run through
+// (Simulation::save_state). A file holds a version tag, the scene it belongs to (the resolved
+// scene without time.end: a run may be resumed with a later end), what the caller keeps beside the
+// simulation (a study's samples, a run's output schedule) and the simulation's state.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "scene_loader.h"
+#include "simulation.h"
+#include "state_io.h"
+
+namespace slosh::app {
+
+// The scene a checkpoint belongs to: the resolved document without time.end, as text.
+std::string checkpoint_identity(const LoadedScene& scene);
+
+// Writes path atomically (path.tmp, then renamed: a run killed while writing keeps the previous
+// checkpoint). extra writes the caller's own data. Throws std::runtime_error naming the file.
+void write_checkpoint(const std::string& path, const std::string& identity,
+                      const Simulation& sim, const std::function<void(StateWriter&)>& extra);
+
+// false if there is no file at path; else restores sim (built from the same scene) and the
+// caller's data (extra reads what extra wrote). Throws std::runtime_error naming the file when it
+// belongs to another scene or cannot be read.
+bool read_checkpoint(const std::string& path, const std::string& identity, Simulation& sim,
+                     const std::function<void(StateReader&)>& extra);
+
+}  // namespace slosh::app
