@@ -48,8 +48,9 @@ int main(int argc, char** argv) {
                                             "video.mp4");
   std::string scene_file, out_dir;
   std::vector<std::string> sets;
-  bool no_render = false;
+  bool no_render = false, resume = false;
   int threads = 0;
+  double checkpoint_min = 10;
   run->add_option("scene", scene_file, "scene file (JSON; keys in scenes/README.md)")
       ->required()
       ->type_name("SCENE.json");
@@ -66,6 +67,15 @@ int main(int argc, char** argv) {
   run->add_option("--threads,-j", threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024))
       ->type_name("N");
+  run->add_option("--checkpoint-every", checkpoint_min,
+                  "minutes of wall time between checkpoints (DIR/checkpoint.bin; the end state is "
+                  "saved too; 0: none)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("MIN");
+  run->add_flag("--resume", resume,
+                "continue the run in DIR from its checkpoint, as if it had not stopped (the same "
+                "scene and --set values; a later time.end extends a finished run)");
 
   CLI::App* rend = app.add_subcommand("render", "draw the frames and video.mp4 of a run directory");
   std::string run_dir, field, frame;
@@ -123,6 +133,8 @@ int main(int argc, char** argv) {
   options.out_dir = out_dir;
   options.threads = threads;
   options.progress_tty = isatty(STDERR_FILENO) != 0;
+  options.checkpoint_every_s = 60 * checkpoint_min;
+  options.resume = resume;
   if (!no_render) {
 #ifdef SLOSH_HAVE_RENDER
     options.render = [](const std::string& dir) { return render(dir, "", ""); };

@@ -1,5 +1,6 @@
 #include "run_driver.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "checkpoint.h"
 #include "simulation.h"
 #include "snapshot.h"
 
@@ -58,10 +60,13 @@ void write_atomic(const fs::path& path, const std::string& text) {
 
 class Progress {
  public:
-  Progress(double t_end, bool tty, std::ostream& log)
-      : t_end_(t_end), tty_(tty), log_(log), start_(Clock::now()), last_(start_) {}
+  // t_start: where this process started (a resumed run's checkpoint), for the rate and ETA
+  Progress(double t_start, double t_end, bool tty, std::ostream& log)
+      : t_start_(t_start), t_end_(t_end), tty_(tty), log_(log), start_(Clock::now()),
+        last_(start_) {}
 
   void update(double t, long steps) {
+    if (first_step_ < 0) first_step_ = steps - 1;
     const auto now = Clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
     const double frac = std::min(1.0, t / t_end_);
@@ -87,8 +92,9 @@ class Progress {
  private:
   void draw(double t, long steps, double frac, Clock::time_point now) {
     const double wall = std::chrono::duration<double>(now - start_).count();
-    const double rate = wall > 0 ? steps / wall : 0;
-    const double eta = frac > 0 ? wall * (1 - frac) / frac : NAN;
+    const double rate = wall > 0 ? (steps - std::max(first_step_, 0L)) / wall : 0;
+    const double done = (t - t_start_) / (t_end_ - t_start_);
+    const double eta = done > 0 ? wall * (1 - done) / done : NAN;
     char line[200];
     if (tty_) {
       constexpr int kWidth = 30;
@@ -105,7 +111,8 @@ class Progress {
     }
   }
 
-  double t_end_;
+  double t_start_, t_end_;
+  long first_step_ = -1;  // steps before this process's first
   bool tty_;
   std::ostream& log_;
   Clock::time_point start_, last_;
@@ -113,18 +120,24 @@ class Progress {
 };
 
 // Output times t_k = k * interval; crossing one emits it (one row even if a step skips several).
-class OutputClock {
- public:
-  explicit OutputClock(double interval) : interval_(interval) {}
-  bool due(double t) const { return t >= next_ * interval_ - 1e-9 * interval_; }
+struct OutputClock {
+  explicit OutputClock(double every) : interval(every) {}
+  bool due(double t) const { return t >= next * interval - 1e-9 * interval; }
   void advance(double t) {
-    next_ = std::max(next_ + 1, static_cast<long>(std::floor(t / interval_ + 1e-9)) + 1);
+    next = std::max(next + 1, static_cast<long>(std::floor(t / interval + 1e-9)) + 1);
   }
-
- private:
-  double interval_;
-  long next_ = 0;
+  double interval;
+  long next = 0;  // index of the next output time
 };
+
+// probes.csv back to its header and first `rows` rows: a resumed run goes on from there
+void cut_probes(const fs::path& path, long rows) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path.string() + " to resume");
+  std::string text, line;
+  for (long k = 0; k <= rows && std::getline(in, line); ++k) text += line + '\n';
+  write_atomic(path, text);
+}
 
 struct RunRecord {
   json scene;
@@ -217,14 +230,46 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     return kExitSimulationFailed;
   }
 
+  // what the run keeps beside the simulation in its checkpoint: the output schedule so far
+  const fs::path ck_path = dir / "checkpoint.bin";
+  const std::string identity = checkpoint_identity(scene);
+  OutputClock probe_clock(desc.probe_interval), snap_clock(desc.snapshot_interval);
+  std::vector<double> snap_times;
+  std::vector<std::string> snap_names;
+  long probe_rows = 0;
+  double wall_saved = 0;  // s, the run's wall time when its checkpoint was written
+  auto run_fields = [&](auto& a) {
+    a(probe_clock.next, snap_clock.next, probe_rows, snap_times, snap_names, wall_saved);
+  };
+  if (options.resume) {
+    try {
+      if (!read_checkpoint(ck_path.string(), identity, *sim, [&](StateReader& r) { run_fields(r); })) {
+        log << "slosh: " << ck_path.string()
+            << ": no checkpoint to resume (the run ended, or stopped before its first one, "
+               "written every "
+            << duration(options.checkpoint_every_s) << " of wall time)\n";
+        return kExitBadInput;
+      }
+    } catch (const std::runtime_error& e) {
+      log << "slosh: " << e.what() << '\n';
+      return kExitBadInput;
+    }
+  }
+  const double wall_before = wall_saved;  // s, the parts before this process
+
   const fs::path snap_dir = dir / "snapshots";
   try {
     fs::create_directories(snap_dir);
-    // stale snapshots of an earlier run in the same directory would join the new series
+    // stale snapshots (of an earlier run, or past a resumed run's checkpoint) would join the series
+    const std::size_t keep = snap_names.size();
     for (const auto& entry : fs::directory_iterator(snap_dir)) {
       const std::string f = entry.path().filename().string();
-      if (f.rfind("particles_", 0) == 0 && entry.path().extension() == ".vtp") fs::remove(entry);
+      if (f.rfind("particles_", 0) != 0 || entry.path().extension() != ".vtp") continue;
+      const bool kept = std::find(snap_names.begin(), snap_names.begin() + keep, f) !=
+                        snap_names.begin() + keep;
+      if (!kept) fs::remove(entry);
     }
+    if (!options.resume) fs::remove(ck_path);  // an earlier run's, not this one's
   } catch (const fs::filesystem_error& e) {
     log << "slosh: cannot create the run directory " << dir << ": " << e.what() << '\n';
     return kExitBadInput;
@@ -245,8 +290,9 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   auto save_record = [&]() { write_atomic(run_json, rec.to_json().dump(2) + "\n"); };
 
   const auto start = Clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
   auto sync = [&]() {
-    rec.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+    rec.wall_s = wall_before + wall();
     rec.steps = sim->steps();
     rec.simulated_s = sim->time();
     rec.stages = sim->timings();
@@ -255,7 +301,9 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
 
   std::ofstream probes;
   std::vector<std::pair<double, std::string>> series;
-  OutputClock probe_clock(desc.probe_interval), snap_clock(desc.snapshot_interval);
+  for (std::size_t k = 0; k < snap_names.size(); ++k) series.emplace_back(snap_times[k], snap_names[k]);
+  rec.probe_rows = probe_rows;
+  rec.snapshots = static_cast<long>(snap_names.size());
 
   auto emit = [&]() {
     const double t = sim->time();
@@ -271,6 +319,8 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
       std::snprintf(name, sizeof name, "particles_%06ld.vtp", rec.snapshots);
       write_vtp((snap_dir / name).string(), sim->snapshot());
       series.emplace_back(t, name);
+      snap_times.push_back(t);
+      snap_names.push_back(name);
       // rewritten after each snapshot so that a crash leaves a valid series
       const fs::path pvd = snap_dir / "particles.pvd";
       const fs::path tmp = snap_dir / "particles.pvd.tmp";
@@ -285,13 +335,27 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   log << "slosh: " << desc.name << ": " << rec.counts.fluid << " fluid, " << rec.counts.solid
       << " solid, " << rec.counts.wall + rec.counts.dummy << " wall particles; " << number(t_end)
       << " s into " << dir << '\n';
-  Progress progress(t_end, options.progress_tty, log);
+  if (options.resume)
+    log << "slosh: resuming at t = " << number(sim->time()) << " s (step " << sim->steps()
+        << ") from " << ck_path.string() << '\n';
+  Progress progress(sim->time(), t_end, options.progress_tty, log);
+  double next_checkpoint = options.checkpoint_every_s;
+  auto save_checkpoint = [&] {
+    probe_rows = rec.probe_rows;
+    wall_saved = wall_before + wall();
+    write_checkpoint(ck_path.string(), identity, *sim, [&](StateWriter& w) { run_fields(w); });
+  };
   try {
     save_record();
-    probes.open(dir / "probes.csv", std::ios::trunc);
-    probes << probes_header(desc.dam_break_front) << '\n';
+    if (options.resume) {
+      cut_probes(dir / "probes.csv", rec.probe_rows);
+      probes.open(dir / "probes.csv", std::ios::app);
+    } else {
+      probes.open(dir / "probes.csv", std::ios::trunc);
+      probes << probes_header(desc.dam_break_front) << '\n';
+      emit();
+    }
     if (!probes) throw std::runtime_error("cannot write " + (dir / "probes.csv").string());
-    emit();
     while (sim->time() < t_end) {
       const double before = sim->time();
       sim->step();
@@ -299,8 +363,16 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
         throw SimulationError("the time step did not advance (dt = " + number(sim->dt()) + " s)");
       emit();
       progress.update(sim->time(), sim->steps());
+      if (options.checkpoint_every_s > 0 && wall() >= next_checkpoint) {
+        save_checkpoint();
+        next_checkpoint = wall() + options.checkpoint_every_s;
+      }
     }
+    // the end state too: --resume with a later time.end extends the run
+    if (options.checkpoint_every_s > 0) save_checkpoint();
   } catch (const std::exception& e) {
+    std::error_code ec;
+    fs::remove(ck_path, ec);  // resuming would fail the same way
     progress.finish(sim->time(), sim->steps());
     sync();
     rec.status = "failed";

@@ -1,6 +1,6 @@
 // `slosh run`: steps a Simulation to time.end and writes the run directory (DESIGN.md section 4):
 // run.json, probes.csv, snapshots/particles_NNNNNN.vtp + particles.pvd, then frames and video
-// through the render callback.
+// through the render callback; checkpoint.bin while a long run is under way (--resume).
 #pragma once
 
 #include <functional>
@@ -22,6 +22,12 @@ struct RunOptions {
   std::function<int(const std::string& run_dir)> render;
   int threads = 0;         // recorded in run.json; 0 = the OpenMP default (all cores)
   bool progress_tty = false;  // true: a redrawn progress bar; false: plain lines every ~10 %
+  // Wall seconds between checkpoints (DIR/checkpoint.bin, checkpoint.h; the end state is saved
+  // too, a failed run removes it); 0: none. resume: continue the run in DIR from its checkpoint
+  // (the same scene and --set values; a later time.end extends a finished run), its probes.csv
+  // and snapshots cut back to it.
+  double checkpoint_every_s = 600;
+  bool resume = false;
 };
 
 // Runs the scene and returns the exit status (ExitStatus, or the render callback's). Progress and

@@ -190,7 +190,7 @@ TEST_F(Cli, SimulationFailureExitsThreeAndKeepsTheRun) {
   const fs::path out = dir_ / "fail";
   const Result r = slosh(
       "run scenes/dam_break.json --set time.fixed_dt=0.02 --set resolution.l0=0.01 "
-      "--no-render --out " +
+      "--no-render --checkpoint-every 1e-9 --out " +
       quote(out.string()));
   ASSERT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("failed at t = "), std::string::npos) << r.output;
@@ -205,6 +205,54 @@ TEST_F(Cli, SimulationFailureExitsThreeAndKeepsTheRun) {
   EXPECT_GE(lines, 2);  // header and the row at t = 0
   EXPECT_TRUE(fs::exists(out / "snapshots" / "particles.pvd"));
   EXPECT_TRUE(fs::exists(out / "snapshots" / "particles_failed.vtp")) << r.output;
+  // written after every step here (--checkpoint-every 1e-9), removed: resuming would fail again
+  EXPECT_FALSE(fs::exists(out / "checkpoint.bin"));
+}
+
+// --resume continues from DIR/checkpoint.bin: a finished run is extended to a later time.end,
+// and a run whose outputs went past its last checkpoint (as a stopped one does) is cut back to
+// it; both end bitwise as the run straight through. Another scene's checkpoint is refused.
+TEST_F(Cli, ResumeContinuesARunAsIfItHadRunThrough) {
+  const std::string scene =
+      "run scenes/baffle_les.json --no-render -j 1 --set time.fixed_dt=2e-4 "
+      "--set output.probe_interval=4e-4 --set output.snapshot_interval=2e-3 ";
+  const fs::path a = dir_ / "a", b = dir_ / "b";
+  const std::string to_a = " --out " + quote(a.string()), to_b = " --out " + quote(b.string());
+  Result r = slosh(scene + "--set time.end=0.004" + to_a);
+  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_TRUE(fs::exists(a / "checkpoint.bin"));  // the end state, for extending the run
+  fs::copy_file(a / "checkpoint.bin", dir_ / "at_0.004.bin");
+
+  r = slosh(scene + "--set time.end=0.008 --set fluid.viscosity=1e-5 --resume" + to_a);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("checkpoint.bin: belongs to another scene"), std::string::npos)
+      << r.output;
+  r = slosh(scene + "--set time.end=0.008 --resume --out " + quote((dir_ / "none").string()));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("no checkpoint to resume"), std::string::npos) << r.output;
+
+  r = slosh(scene + "--set time.end=0.008 --resume" + to_a);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("resuming at t = 0.004"), std::string::npos) << r.output;
+  ASSERT_EQ(slosh(scene + "--set time.end=0.008" + to_b).status, 0);
+  EXPECT_EQ(read(a / "probes.csv"), read(b / "probes.csv"));
+
+  // stopped after its checkpoint at 0.004 s: probes and snapshots of 0.004-0.008 s are ahead of it
+  fs::copy_file(dir_ / "at_0.004.bin", a / "checkpoint.bin", fs::copy_options::overwrite_existing);
+  std::ofstream(a / "snapshots" / "particles_000009.vtp") << "a stale snapshot";
+  r = slosh(scene + "--set time.end=0.008 --resume" + to_a);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(read(a / "probes.csv"), read(b / "probes.csv"));
+  EXPECT_FALSE(fs::exists(a / "snapshots" / "particles_000009.vtp"));
+  int snapshots = 0;
+  for (const auto& e : fs::directory_iterator(b / "snapshots")) {
+    ++snapshots;
+    EXPECT_EQ(read(a / "snapshots" / e.path().filename()), read(e.path())) << e.path();
+  }
+  EXPECT_EQ(snapshots, 6);  // t = 0, 2, 4, 6, 8 ms and particles.pvd
+  const json ra = json::parse(read(a / "run.json")), rb = json::parse(read(b / "run.json"));
+  EXPECT_EQ(ra["timing"]["steps"], rb["timing"]["steps"]);
+  EXPECT_EQ(ra["outputs"], rb["outputs"]);
 }
 
 #ifdef SLOSH_WITH_RENDER
