@@ -234,16 +234,16 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   const fs::path ck_path = dir / "checkpoint.bin";
   const std::string identity = checkpoint_identity(scene);
   OutputClock probe_clock(desc.probe_interval), snap_clock(desc.snapshot_interval);
-  std::vector<double> snap_times;
-  std::vector<std::string> snap_names;
+  std::vector<std::pair<double, std::string>> series;  // the snapshots' times and files so far
   long probe_rows = 0;
   double wall_saved = 0;  // s, the run's wall time when its checkpoint was written
   auto run_fields = [&](auto& a) {
-    a(probe_clock.next, snap_clock.next, probe_rows, snap_times, snap_names, wall_saved);
+    a(probe_clock.next, snap_clock.next, probe_rows, series, wall_saved);
   };
   if (options.resume) {
     try {
-      if (!read_checkpoint(ck_path.string(), identity, *sim, [&](StateReader& r) { run_fields(r); })) {
+      auto read = [&](StateReader& r) { run_fields(r); };
+      if (!read_checkpoint(ck_path.string(), identity, *sim, read)) {
         log << "slosh: " << ck_path.string()
             << ": no checkpoint to resume (the run ended, or stopped before its first one, "
                "written every "
@@ -261,12 +261,11 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   try {
     fs::create_directories(snap_dir);
     // stale snapshots (of an earlier run, or past a resumed run's checkpoint) would join the series
-    const std::size_t keep = snap_names.size();
     for (const auto& entry : fs::directory_iterator(snap_dir)) {
       const std::string f = entry.path().filename().string();
       if (f.rfind("particles_", 0) != 0 || entry.path().extension() != ".vtp") continue;
-      const bool kept = std::find(snap_names.begin(), snap_names.begin() + keep, f) !=
-                        snap_names.begin() + keep;
+      const bool kept = std::any_of(series.begin(), series.end(),
+                                    [&](const auto& snap) { return snap.second == f; });
       if (!kept) fs::remove(entry);
     }
     if (!options.resume) fs::remove(ck_path);  // an earlier run's, not this one's
@@ -300,10 +299,8 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   };
 
   std::ofstream probes;
-  std::vector<std::pair<double, std::string>> series;
-  for (std::size_t k = 0; k < snap_names.size(); ++k) series.emplace_back(snap_times[k], snap_names[k]);
   rec.probe_rows = probe_rows;
-  rec.snapshots = static_cast<long>(snap_names.size());
+  rec.snapshots = static_cast<long>(series.size());
 
   auto emit = [&]() {
     const double t = sim->time();
@@ -319,8 +316,6 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
       std::snprintf(name, sizeof name, "particles_%06ld.vtp", rec.snapshots);
       write_vtp((snap_dir / name).string(), sim->snapshot());
       series.emplace_back(t, name);
-      snap_times.push_back(t);
-      snap_names.push_back(name);
       // rewritten after each snapshot so that a crash leaves a valid series
       const fs::path pvd = snap_dir / "particles.pvd";
       const fs::path tmp = snap_dir / "particles.pvd.tmp";

@@ -89,8 +89,8 @@ StudyRun run_study(const std::string& file, const std::vector<std::string>& sets
       }
       if ((progress || !checkpoint.empty()) && wall() >= next_report) {
         record_totals();
-        if (!checkpoint.empty())
-          write_checkpoint(checkpoint, identity, sim, [&](StateWriter& w) { study_fields(out, w); });
+        auto write = [&](StateWriter& w) { study_fields(out, w); };
+        if (!checkpoint.empty()) write_checkpoint(checkpoint, identity, sim, write);
         if (progress) progress(out, scene.desc.t_end);
         // from now, not from the missed report: a paused run reports once, not in a burst
         next_report = wall() + progress_every_s;

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace slosh {
@@ -31,6 +32,11 @@ class StateWriter {
   void put(const std::string& s) {
     size(s.size());
     bytes(s.data(), s.size());
+  }
+  template <class A, class B>
+  void put(const std::pair<A, B>& p) {
+    put(p.first);
+    put(p.second);
   }
   template <class T>
   void put(const std::vector<T>& v) {
@@ -81,6 +87,11 @@ class StateReader {
     s.resize(n);
     bytes(s.data(), n);
   }
+  template <class A, class B>
+  void get(std::pair<A, B>& p) {
+    get(p.first);
+    get(p.second);
+  }
   // vectors may change length over a run (bonds of a breaking solid), up to a sanity bound
   template <class T>
   void get(std::vector<T>& v) {
@@ -98,8 +109,9 @@ class StateReader {
     const auto rows = size(), cols = size();
     if (rows != static_cast<std::uint64_t>(m.rows()) ||
         cols != static_cast<std::uint64_t>(m.cols()))
-      fail("array of " + std::to_string(rows) + " x " + std::to_string(cols) + " where the scene has " +
-           std::to_string(m.rows()) + " x " + std::to_string(m.cols()) + " (another scene?)");
+      fail("array of " + std::to_string(rows) + " x " + std::to_string(cols) +
+           " where the scene has " + std::to_string(m.rows()) + " x " + std::to_string(m.cols()) +
+           " (another scene?)");
     bytes(m.data(), sizeof(S) * static_cast<std::size_t>(m.size()));
   }
   template <class T, class = std::enable_if_t<std::is_trivially_copyable_v<T>>>
