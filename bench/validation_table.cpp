@@ -61,8 +61,6 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-// the samples behind a table row, so other measures can be taken later without rerunning;
-// rewritten at each progress report, so a run that is stopped keeps its samples up to there
 // a run's files in DIR: its label with every character but letters, digits and '.' as '_'
 std::string run_file(const std::string& dir, const std::string& label, const std::string& ext) {
   std::string name;
@@ -71,6 +69,8 @@ std::string run_file(const std::string& dir, const std::string& label, const std
   return dir + "/" + name + ext;
 }
 
+// the samples behind a table row, so other measures can be taken later without rerunning;
+// rewritten at each progress report, so a run that is stopped keeps its samples up to there
 void write_series(const std::string& dir, const std::string& label, const StudyRun& r) {
   const std::string path = run_file(dir, label, ".csv");
   std::ofstream f(path);
