@@ -111,7 +111,12 @@ StudyMeasures measure(const StudyRun& run, double t0) {
   if (tip.t.size() >= 8) {
     m.tip_amplitude = half_range(tip);
     m.tip_mean = mean(tip);
-    m.tip_peak_hz = spectral_peak(tip, 0.2, 5.0);
+    // Over less than two roll periods the Hann window's main lobe (half-width 2 / span) reaches the
+    // mirror peak at -f: a pure sine at 0.714 Hz then peaks anywhere in 0.49-0.78 Hz by its phase
+    const double span = tip.t.back() - tip.t.front();
+    m.tip_peak_hz = run.excitation_hz > 0 && span < 0.99 * 2 / run.excitation_hz
+                        ? NAN
+                        : spectral_peak(tip, 0.2, 5.0);
     if (run.excitation_hz > 0) {
       m.tip_forced_amplitude = harmonic_amplitude(tip, run.excitation_hz);
       m.tip_period_amplitude = period_half_range(tip, 1 / run.excitation_hz);

@@ -130,8 +130,8 @@ std::string header(const Options& o, const std::string& what, double start) {
       << " s on (every step sampled; amplitude = half the peak-to-peak range; at the forcing = "
          "amplitude of the least-squares fit of a sine at the roll's frequency; per period = half "
          "the range within each whole roll period, averaged; peak = largest "
-         "Fourier peak of tip_dx in 0.2-5 Hz; noise = rms of p_right minus its 50 ms moving "
-         "average)";
+         "Fourier peak of tip_dx in 0.2-5 Hz, n/a over less than two roll periods; noise = rms "
+         "of p_right minus its 50 ms moving average)";
   s << ".\n\n";
   return s.str();
 }
@@ -142,9 +142,10 @@ std::string row(const std::string& name, const StudyRun& r, const StudyMeasures&
   s << "| " << name << " | " << fmt("%.2f", 1e3 * m.tip_amplitude) << " | "
     << fmt("%.2f", 1e3 * m.tip_forced_amplitude) << " | "
     << fmt("%.2f", 1e3 * m.tip_period_amplitude) << " | " << fmt("%.2f", 1e3 * m.tip_mean) << " | "
-    << fmt("%.3f", m.tip_peak_hz) << " | " << fmt("%.2f", 1e3 * m.wave_right_max) << " | "
-    << fmt("%.1f", m.p_right_max) << " | " << fmt("%.2f", m.p_right_noise) << " | " << r.steps
-    << " | " << fmt("%.0f", r.wall_s) << " | " << status(r) << " |\n";
+    << (std::isnan(m.tip_peak_hz) ? std::string("n/a") : fmt("%.3f", m.tip_peak_hz)) << " | "
+    << fmt("%.2f", 1e3 * m.wave_right_max) << " | " << fmt("%.1f", m.p_right_max) << " | "
+    << fmt("%.2f", m.p_right_noise) << " | " << r.steps << " | " << fmt("%.0f", r.wall_s) << " | "
+    << status(r) << " |\n";
   return s.str();
 }
 const char* kRowHead =

@@ -102,6 +102,28 @@ TEST(SceneStudy, ComparesTheFrontAtTheReferenceTimes) {
   EXPECT_TRUE(slosh::app::compare_front(run, ref, 2.5).points.empty());  // not a dam break
 }
 
+// the tip's spectral peak is the roll's frequency over two roll periods; over one it is not
+// measured (a sine of this phase would peak at 0.49 Hz)
+TEST(SceneStudy, GivesTheTipsPeakOnlyOverTwoRollPeriods) {
+  const double f = 1 / 1.4;
+  auto tip_run = [&](double end) {
+    slosh::app::StudyRun run;
+    run.excitation_hz = f;
+    for (double t = 0; t <= end + 1e-9; t += 1e-3)
+      run.tip_dx.add(t, 0.01 * std::sin(2 * M_PI * f * t + 1.6));
+    return run;
+  };
+  const auto two = slosh::app::measure(tip_run(4.2), 1.4);
+  EXPECT_NEAR(two.tip_peak_hz, f, 0.01 * f);  // the window's leakage leaves -0.7 % at this phase
+  EXPECT_NEAR(two.tip_forced_amplitude, 0.01, 1e-4);
+  const auto one = slosh::app::measure(tip_run(2.8), 1.4);
+  EXPECT_TRUE(std::isnan(one.tip_peak_hz)) << one.tip_peak_hz;
+  EXPECT_NEAR(one.tip_forced_amplitude, 0.01, 1e-4);  // the other measures stay
+  auto still = tip_run(2.8);
+  still.excitation_hz = 0;  // no roll: no period to ask for
+  EXPECT_FALSE(std::isnan(slosh::app::measure(still, 1.4).tip_peak_hz));
+}
+
 TEST(SceneStudy, ReadsReferencePairsAndNamesAMissingFile) {
   const auto path = std::filesystem::temp_directory_path() / "slosh_pairs_test.csv";
   {
