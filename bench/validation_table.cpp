@@ -182,8 +182,11 @@ void baffle_study(const Options& o) {
       o, "baffle", "## With and without the baffle (VALIDATION.md 9, 11)",
       "VALIDATION.md 9 and 11: the benchmark (laminar, improved PPE) with and without the baffle.",
       "baffle_laminar.json", "no_baffle.json", [](const StudyMeasures& a, const StudyMeasures& b) {
-        return "Excitation 0.714 Hz: tip peak " + fmt("%+.1f", change(a.tip_peak_hz, 1 / 1.4)) +
-               " %. With the baffle the right-wall wave crest is " +
+        const std::string peak = std::isnan(a.tip_peak_hz)
+                                     ? "n/a (under two roll periods)"
+                                     : fmt("%+.1f", change(a.tip_peak_hz, 1 / 1.4)) + " %";
+        return "Excitation 0.714 Hz: tip peak " + peak +
+               ". With the baffle the right-wall wave crest is " +
                fmt("%+.0f", change(a.wave_right_max, b.wave_right_max)) +
                " % and the right-wall pressure peak " +
                fmt("%+.0f", change(a.p_right_max, b.p_right_max)) +
