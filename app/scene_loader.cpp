@@ -101,6 +101,13 @@ std::vector<KeySpec> make_schema() {
     k.hi = le(5);
   }
   {
+    KeySpec& k = add("resolution.neighbour_skin", KeyType::Number, d.neighbour_skin, "",
+                     "Verlet skin of the neighbour lists / l0: a list is searched anew only when "
+                     "a particle has moved half of it; results do not depend on it, only the speed");
+    k.lo = ge(0);
+    k.hi = le(2);
+  }
+  {
     KeySpec& k = add("resolution.beta", KeyType::Number, d.beta, "",
                      "free-surface threshold: a particle with n* < beta n0 is on the surface");
     k.lo = gt(0);
@@ -737,6 +744,7 @@ SceneDesc to_scene_desc(const json& r) {
   d.l0 = r["resolution"]["l0"];
   d.re_factor = r["resolution"]["re_factor"];
   d.re_laplacian_factor = r["resolution"]["re_laplacian_factor"];
+  d.neighbour_skin = r["resolution"]["neighbour_skin"];
   d.beta = r["resolution"]["beta"];
 
   const json& t = r["time"];

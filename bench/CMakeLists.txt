@@ -11,3 +11,7 @@ add_executable(slosh_validation_table validation_table.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(slosh_validation_table PRIVATE slosh_app_lib slosh_warnings Threads::Threads)
 target_compile_definitions(slosh_validation_table PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(slosh_step_bench step_bench.cpp)
+target_link_libraries(slosh_step_bench PRIVATE slosh_app_lib slosh_warnings OpenMP::OpenMP_CXX)
+target_compile_definitions(slosh_step_bench PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

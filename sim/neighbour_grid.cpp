@@ -10,11 +10,12 @@
 namespace slosh {
 
 void NeighbourList::set_box(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double re,
-                            double re_lap) {
+                            double re_lap, double skin) {
   lo_ = lo;
   re_ = re;
   re_lap_ = std::max(re, re_lap);
-  inv_cell_ = 1.0 / re_lap_;
+  skin_ = std::max(0.0, skin);
+  inv_cell_ = 1.0 / (re_lap_ + skin_);
   nx_ = static_cast<int>(std::ceil((hi.x() - lo.x()) * inv_cell_)) + 1;
   ny_ = static_cast<int>(std::ceil((hi.y() - lo.y()) * inv_cell_)) + 1;
   cell_start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
@@ -40,7 +41,7 @@ void NeighbourList::build(const Eigen::Matrix2Xd& x) {
 
   // two passes (count, then fill) so the CSR arrays are written without locks
   offsets_.assign(count_p + 1, 0);
-  const double re2 = re_lap_ * re_lap_;
+  const double reach = re_lap_ + skin_, re2 = reach * reach;
   auto visit = [&](int i, auto&& emit) {
     const int c = particle_cell_[i];
     const int cx = c % nx_, cy = c / nx_;
@@ -67,11 +68,31 @@ void NeighbourList::build(const Eigen::Matrix2Xd& x) {
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < count_p; ++i) {
     Neighbour* out = entries_.data() + offsets_[i];
+    Neighbour* const first = out;
     visit(i, [&](int j, double dx, double dy, double r2) {
       const double r = std::sqrt(r2);
       *out++ = {j, kernel_weight(r, re_), kernel_weight(r, re_lap_), dx, dy, r2};
     });
+    std::sort(first, out, [](const Neighbour& a, const Neighbour& b) { return a.j < b.j; });
   }
+  x_built_ = x;
+  ++builds_;
+}
+
+bool NeighbourList::update(const Eigen::Matrix2Xd& x) {
+  double moved2 = skin_ > 0 && x_built_.cols() == x.cols() ? 0.0 : INFINITY;
+  const int count_p = static_cast<int>(x.cols());
+  if (moved2 == 0.0) {
+#pragma omp parallel for schedule(static) reduction(max : moved2)
+    for (int i = 0; i < count_p; ++i)
+      moved2 = std::max(moved2, (x.col(i) - x_built_.col(i)).squaredNorm());
+  }
+  if (4 * moved2 < skin_ * skin_) {
+    refresh(x);
+    return false;
+  }
+  build(x);
+  return true;
 }
 
 void NeighbourList::refresh(const Eigen::Matrix2Xd& x) {

@@ -63,7 +63,8 @@ struct Simulation::Impl {
                         Eigen::Vector2d(layout.width / 2, 0));
     const double margin = 4 * sc.l0;
     nl.set_box(Eigen::Vector2d(-margin, -margin),
-               Eigen::Vector2d(layout.width + margin, layout.height + margin), kc.re, kc_lap.re);
+               Eigen::Vector2d(layout.width + margin, layout.height + margin), kc.re, kc_lap.re,
+               sc.neighbour_skin * sc.l0);
     solver = make_pressure_solver(sc.pressure_solver, sc.cg_tolerance);
     const auto count = s.size();
     movable.assign(static_cast<std::size_t>(count), 0);
@@ -103,10 +104,10 @@ struct Simulation::Impl {
                           " s: " + why);
   }
 
-  void build_neighbours(const Eigen::Matrix2Xd& x) {
+  void update_neighbours(const Eigen::Matrix2Xd& x) {
     StageClock clock(timings.neighbours);
     try {
-      nl.build(x);
+      nl.update(x);
     } catch (const std::runtime_error& e) {
       fail(e.what());
     }
@@ -250,18 +251,18 @@ struct Simulation::Impl {
     CollisionSettings cs{sc.collision_distance * sc.l0, sc.collision_restitution, dt};
     collision_correction(nl, movable, mass, cs, s.x, v_star, scratch);
     keep_inside(s.x, v_star);
-    nl.refresh(s.x);
   }
 
   void step() {
-    build_neighbours(s.x);
+    update_neighbours(s.x);
     explicit_forces();
     // predicted positions r* = r^n + dt v* (markers: from the solids' predictor)
     for (Eigen::Index i = 0; i < s.size(); ++i)
       if (movable[i]) s.x.col(i) += dt * v_star.col(i);
     solid_predict();
-    build_neighbours(s.x);
+    update_neighbours(s.x);
     collisions();
+    update_neighbours(s.x);
     x_old = s.x - dt * v_star;  // r^n consistent with the collision-corrected r* and v*
     pressure_stage();
     correct_velocities();
@@ -319,6 +320,9 @@ double Simulation::dt() const {
 }
 long Simulation::steps() const {
   return impl_->steps;
+}
+long Simulation::neighbour_builds() const {
+  return impl_->nl.builds();
 }
 double Simulation::roll_deg() const {
   return impl_->motion.theta(impl_->t) * 180.0 / M_PI;

@@ -50,6 +50,7 @@ class Simulation {
   double time() const;
   double dt() const;  // the step the next step() will take
   long steps() const;
+  long neighbour_builds() const;  // neighbour searches so far (the rest of the updates refreshed)
   double roll_deg() const;  // at time()
   const ParticleState& state() const;
   const SceneDesc& scene() const;

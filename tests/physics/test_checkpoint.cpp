@@ -1,6 +1,7 @@
 // Checkpoints (Simulation::save_state / load_state, state_io.h): a run resumed from its saved
 // state continues bitwise as the uninterrupted run, also after bonds broke (the damage changes
 // the solid's bonds and the coupling's stencils), and a checkpoint of another scene is refused.
+// The neighbour lists' skin (resolution.neighbour_skin) is held to the same standard: bitwise.
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -55,6 +56,18 @@ TEST(Checkpoint, ResumedRunIsBitwiseTheUninterruptedOneAfterBondsBroke) {
   EXPECT_EQ(resumed.steps(), 15);
   for (int k = 0; k < 15; ++k) resumed.step();
   expect_same(whole, resumed);
+}
+
+TEST(NeighbourSkin, RunIsBitwiseTheSameWithAnySkin) {
+  SceneDesc searched = breaking_baffle(), reused = searched;
+  searched.neighbour_skin = 0;  // a search at every use
+  reused.neighbour_skin = 0.5;
+  Simulation a(searched), b(reused);
+  for (int k = 0; k < 30; ++k) a.step(), b.step();
+  ASSERT_GT(a.solid(0).broken_bonds(), 0) << "the test means to cover broken bonds too";
+  EXPECT_EQ(a.neighbour_builds(), 1 + 3 * 30);
+  EXPECT_LT(b.neighbour_builds(), 1 + 30) << "the skin should have saved most searches";
+  expect_same(a, b);
 }
 
 std::string load_error(const SceneDesc& into, const std::string& data) {

@@ -88,6 +88,52 @@ TEST(NeighbourList, MatchesBruteForce) {
   }
 }
 
+// With a skin the list is searched only when a particle has moved half the skin since the last
+// search; in between update() refreshes, and the list must still hold every pair within re_lap
+// with its weights, sorted by j.
+TEST(NeighbourList, SkinKeepsTheListExactUntilAParticleMovedHalfOfIt) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.05, 0.05), step(-1, 1);
+  const int count = 500;
+  Eigen::Matrix2Xd x(2, count);
+  for (int i = 0; i < count; ++i) x.col(i) = Eigen::Vector2d(u(rng), u(rng));
+  const double re = 2.1 * kL0, re_lap = 3.1 * kL0, skin = 0.4 * kL0;
+  NeighbourList nl;
+  nl.set_box(Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.1, 0.1), re, re_lap, skin);
+  nl.build(x);
+  const Eigen::Matrix2Xd x_built = x;
+  auto expect_exact = [&](const char* when) {
+    for (int i = 0; i < count; ++i) {
+      std::set<int> expected, got;
+      for (int j = 0; j < count; ++j)
+        if (j != i && (x.col(j) - x.col(i)).norm() < re_lap) expected.insert(j);
+      int last = -1;
+      for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
+        ASSERT_GT(nb->j, last) << when << ": list of " << i << " not sorted by j";
+        last = nb->j;
+        const double r = (x.col(nb->j) - x.col(i)).norm();
+        EXPECT_NEAR(nb->w, kernel_weight(r, re), 1e-12);
+        EXPECT_NEAR(nb->w_lap, kernel_weight(r, re_lap), 1e-12);
+        if (r < re_lap) got.insert(nb->j);
+      }
+      ASSERT_EQ(got, expected) << when << ": particle " << i;
+    }
+  };
+  // moves of up to 0.45 of the skin in each coordinate, each particle less than skin/2 from its
+  // searched place: pairs come into range, yet no search is due
+  for (int round = 0; round < 3; ++round) {
+    for (int i = 0; i < count; ++i)
+      x.col(i) = x_built.col(i) + (0.15 * (round + 1) * skin) * Eigen::Vector2d(step(rng), step(rng)) / std::sqrt(2.0);
+    EXPECT_FALSE(nl.update(x)) << "searched at round " << round;
+    expect_exact("refreshed");
+  }
+  EXPECT_EQ(nl.builds(), 1);
+  x(0, 17) = x_built(0, 17) + 0.51 * skin;  // one particle past half the skin: search again
+  EXPECT_TRUE(nl.update(x));
+  expect_exact("searched again");
+  EXPECT_EQ(nl.builds(), 2);
+}
+
 TEST(NeighbourList, ParticleOutsideTheBoxIsAnError) {
   Eigen::Matrix2Xd x(2, 1);
   x.col(0) = Eigen::Vector2d(0.5, 0);
