@@ -1,9 +1,12 @@
 // Elastic solid: total-Lagrangian SPH, plane strain (see elastic_solid.h for the equations).
 #include "elastic_solid.h"
 
+#include <omp.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -40,7 +43,8 @@ Eigen::Matrix2d inverse_transpose(const Eigen::Matrix2d& F, double J) {
 constexpr double kMinJ = 0.05;            // guard against inverted / collapsed particles
 constexpr double kWeakIsotropy = 0.25;    // 4 det B / tr(B)^2 below this: weak particle
 constexpr int kMinBonds = 3;
-constexpr Eigen::Index kParallelMin = 2000;  // particles; below this the loops run serially
+// particles; below this advance() runs its sub-steps on one thread (a team's barriers cost more)
+constexpr Eigen::Index kParallelMin = 64;
 constexpr int kMinQuadraticBonds = 7;
 constexpr double kQuadraticRcond = 1e-3;  // smallest / largest eigenvalue of the moment matrix
 
@@ -372,12 +376,9 @@ void ElasticSolid::compute_stress(const Eigen::Matrix2Xd& x) const {
     F_[si] = F;
     P_[si] = weak_[si] ? Eigen::Matrix2d::Zero() : stress_P(F);
   };
-  if (N > kParallelMin) {
-#pragma omp parallel for schedule(static)
-    for (Eigen::Index i = 0; i < N; ++i) body(i);
-  } else {
-    for (Eigen::Index i = 0; i < N; ++i) body(i);
-  }
+  // orphaned: shared by advance()'s team, serial when called outside one
+#pragma omp for schedule(static)
+  for (Eigen::Index i = 0; i < N; ++i) body(i);
 }
 
 void ElasticSolid::accumulate_forces(const Eigen::Matrix2Xd& x, Eigen::Matrix2Xd& acc) const {
@@ -425,14 +426,10 @@ void ElasticSolid::accumulate_forces(const Eigen::Matrix2Xd& x, Eigen::Matrix2Xd
     acc(0, i) = fx * inv_m;
     acc(1, i) = fy * inv_m;
   };
-  // one gather per particle, no writes to neighbours: parallel where it pays (the baffle's few
-  // hundred particles run serially, a thread team costs more than the loop)
-  if (n > kParallelMin) {
-#pragma omp parallel for schedule(static)
-    for (Eigen::Index i = 0; i < n; ++i) body(i);
-  } else {
-    for (Eigen::Index i = 0; i < n; ++i) body(i);
-  }
+  // one gather per particle, no writes to neighbours; orphaned like compute_stress
+#pragma omp for schedule(static)
+  for (Eigen::Index i = 0; i < n; ++i) body(i);
+#pragma omp single
   if (anti) {
     // ghost g: f_g = -V sum_j P_j G_jg (its own P is 0); x_g = T(X_g) + sign (x_m - T(X_m)), so
     // f_m += sign f_g (chain rule, d x_g / d x_m = sign I)
@@ -472,13 +469,25 @@ int ElasticSolid::advance(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matri
   const double damp = 1.0 / (1.0 + opt_.damping * h);
   if (v_avg) xstart_ = x_.leftCols(n_);
   const bool breaking = desc_.break_strain.has_value();
-  for (int s = 0; s < steps; ++s) {
+  // One thread team for all sub-steps (a few hundred each fluid step): the particle loops are
+  // shared, the rest runs on one thread; each particle's arithmetic is the same on any team, so
+  // the result does not depend on the thread count.
+  std::exception_ptr error;
+#pragma omp parallel if (n_ >= kParallelMin && omp_get_max_threads() > 1)
+  for (int s = 0; s < steps && !error; ++s) {
     compute_stress(x_);
     accumulate_forces(x_, acc_);
-    // an intact solid has no unbonded pair within a spacing: skip the search until a bond broke
-    if (broken_total_ > 0)
-      piece_contacts_ += add_self_contact(pieces_, x_.leftCols(n_), v_.leftCols(n_), mass_, row_,
-                                          col_, pieces_work_, acc_);
+#pragma omp single
+    try {
+      // an intact solid has no unbonded pair within a spacing: skip the search until a bond broke
+      if (broken_total_ > 0)
+        piece_contacts_ += add_self_contact(pieces_, x_.leftCols(n_), v_.leftCols(n_), mass_, row_,
+                                            col_, pieces_work_, acc_);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    if (error) break;  // every thread sees it after the single's barrier
+#pragma omp for schedule(static)
     for (Eigen::Index i = 0; i < n_; ++i) {
       double ax = acc_(0, i), ay = acc_(1, i);
       if (has_ext) {
@@ -490,10 +499,16 @@ int ElasticSolid::advance(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matri
       x_(0, i) += h * v_(0, i);
       x_(1, i) += h * v_(1, i);
     }
-    wall_contacts_ += apply_wall_contact(walls_, x_.leftCols(n_), v_.leftCols(n_));
-    update_ghosts();
-    if (breaking) update_bonds();
+#pragma omp single
+    try {
+      wall_contacts_ += apply_wall_contact(walls_, x_.leftCols(n_), v_.leftCols(n_));
+      update_ghosts();
+      if (breaking) update_bonds();
+    } catch (...) {
+      error = std::current_exception();
+    }
   }
+  if (error) std::rethrow_exception(error);
   if (v_avg) *v_avg = (x_.leftCols(n_) - xstart_) / dt;
   return steps;
 }

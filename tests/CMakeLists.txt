@@ -19,7 +19,7 @@ function(slosh_test_folder folder)
 endfunction()
 
 slosh_test_folder(unit slosh::sim)
-slosh_test_folder(physics slosh_app_lib)
+slosh_test_folder(physics slosh_app_lib OpenMP::OpenMP_CXX)
 slosh_test_folder(validation slosh_app_lib)
 slosh_test_folder(app slosh_app_lib)
 if(SLOSH_WITH_RENDER)

@@ -1,8 +1,10 @@
 // Checkpoints (Simulation::save_state / load_state, state_io.h): a run resumed from its saved
 // state continues bitwise as the uninterrupted run, also after bonds broke (the damage changes
 // the solid's bonds and the coupling's stencils), and a checkpoint of another scene is refused.
-// The neighbour lists' skin (resolution.neighbour_skin) is held to the same standard: bitwise.
+// The neighbour lists' skin (resolution.neighbour_skin) and the number of threads are held to the
+// same standard: bitwise.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <sstream>
 #include <stdexcept>
@@ -68,6 +70,19 @@ TEST(NeighbourSkin, RunIsBitwiseTheSameWithAnySkin) {
   EXPECT_EQ(a.neighbour_builds(), 1 + 3 * 30);
   EXPECT_LT(b.neighbour_builds(), 1 + 30) << "the skin should have saved most searches";
   expect_same(a, b);
+}
+
+TEST(Threads, RunIsBitwiseTheSameOnOneAndTwoThreads) {
+  const SceneDesc sc = breaking_baffle();
+  const int before = omp_get_max_threads();
+  Simulation one(sc), two(sc);
+  omp_set_num_threads(1);
+  for (int k = 0; k < 15; ++k) one.step();
+  omp_set_num_threads(2);
+  for (int k = 0; k < 15; ++k) two.step();
+  omp_set_num_threads(before);
+  ASSERT_GT(one.solid(0).broken_bonds(), 0) << "the test means to cover broken bonds too";
+  expect_same(one, two);
 }
 
 std::string load_error(const SceneDesc& into, const std::string& data) {
