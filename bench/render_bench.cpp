@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "frame_renderer.h"
+#include "machine_info.h"
 #include "image.h"
 
 namespace {
@@ -145,8 +146,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::string command = "slosh_render_bench";
-  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+  const std::string command = slosh::bench::command_line("slosh_render_bench", argc, argv);
 
   slosh::Snapshot snap = synthetic_state(0.002);
   const slosh::render::ProbeTable probes = synthetic_probes();
@@ -184,15 +184,7 @@ int main(int argc, char** argv) {
   std::printf("%ld particles drawn (%ld with dummies), %dx%d, %d frames: draw %.1f ms/frame, png %.1f ms/frame, total %.1f ms/frame\n",
               drawn, static_cast<long>(snap.state.size()), width, height, frames, draw_ms, png_ms, draw_ms + png_ms);
 
-  std::string machine = "unknown";
-  if (std::ifstream cpu("/proc/cpuinfo"); cpu)
-    for (std::string l; std::getline(cpu, l);)
-      if (l.rfind("model name", 0) == 0) {
-        machine = l.substr(l.find(':') + 2);
-        break;
-      }
-  std::string load = "?";
-  if (std::ifstream la("/proc/loadavg"); la) la >> load;  // other jobs on the machine skew the figures
+  const std::string machine = slosh::bench::cpu_model(), load = slosh::bench::load_average();
   const std::string key = std::to_string(width) + "x" + std::to_string(height) + ", l0 = 2 mm, " + field + ", " + frame;
   char row[1024];
   std::snprintf(row, sizeof row, "| %s | %ld | %d | %.1f | %.1f | %.1f | %s, %u threads, load %s | `%s` |",

@@ -13,13 +13,13 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "machine_info.h"
 #include "markdown_section.h"
 #include "scene_loader.h"
 #include "simulation.h"
@@ -155,16 +155,8 @@ int main(int argc, char** argv) {
                    skin, wall);
     }
 
-  std::string command = "slosh_step_bench";
-  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
-  std::string machine = "unknown", load = "?";
-  if (std::ifstream cpu("/proc/cpuinfo"); cpu)
-    for (std::string l; std::getline(cpu, l);)
-      if (l.rfind("model name", 0) == 0) {
-        machine = l.substr(l.find(':') + 2);
-        break;
-      }
-  if (std::ifstream la("/proc/loadavg"); la) la >> load;
+  const std::string command = slosh::bench::command_line("slosh_step_bench", argc, argv);
+  const std::string machine = slosh::bench::cpu_model(), load = slosh::bench::load_average();
   std::string warm_note;
   for (const std::string& w : warm_sets)
     warm_note += (warm_note.empty() ? " (reached with `--set " : " `--set ") + w + "`";

@@ -80,16 +80,16 @@ void NeighbourList::build(const Eigen::Matrix2Xd& x) {
 }
 
 bool NeighbourList::update(const Eigen::Matrix2Xd& x) {
-  double moved2 = skin_ > 0 && x_built_.cols() == x.cols() ? 0.0 : INFINITY;
-  const int count_p = static_cast<int>(x.cols());
-  if (moved2 == 0.0) {
+  if (skin_ > 0 && x_built_.cols() == x.cols()) {
+    const int count_p = static_cast<int>(x.cols());
+    double moved2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : moved2)
     for (int i = 0; i < count_p; ++i)
       moved2 = std::max(moved2, (x.col(i) - x_built_.col(i)).squaredNorm());
-  }
-  if (4 * moved2 < skin_ * skin_) {
-    refresh(x);
-    return false;
+    if (4 * moved2 < skin_ * skin_) {
+      refresh(x);
+      return false;
+    }
   }
   build(x);
   return true;
