@@ -15,3 +15,7 @@ target_compile_definitions(slosh_validation_table PRIVATE SLOSH_SOURCE_DIR="${PR
 add_executable(slosh_step_bench step_bench.cpp)
 target_link_libraries(slosh_step_bench PRIVATE slosh_app_lib slosh_warnings OpenMP::OpenMP_CXX)
 target_compile_definitions(slosh_step_bench PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(slosh_solid_bench solid_bench.cpp)
+target_link_libraries(slosh_solid_bench PRIVATE slosh_app_lib slosh_warnings OpenMP::OpenMP_CXX)
+target_compile_definitions(slosh_solid_bench PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -43,8 +43,6 @@ Eigen::Matrix2d inverse_transpose(const Eigen::Matrix2d& F, double J) {
 constexpr double kMinJ = 0.05;            // guard against inverted / collapsed particles
 constexpr double kWeakIsotropy = 0.25;    // 4 det B / tr(B)^2 below this: weak particle
 constexpr int kMinBonds = 3;
-// particles; below this advance() runs its sub-steps on one thread (a team's barriers cost more)
-constexpr Eigen::Index kParallelMin = 64;
 constexpr int kMinQuadraticBonds = 7;
 constexpr double kQuadraticRcond = 1e-3;  // smallest / largest eigenvalue of the moment matrix
 
@@ -469,44 +467,53 @@ int ElasticSolid::advance(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matri
   const double damp = 1.0 / (1.0 + opt_.damping * h);
   if (v_avg) xstart_ = x_.leftCols(n_);
   const bool breaking = desc_.break_strain.has_value();
-  // One thread team for all sub-steps (a few hundred each fluid step): the particle loops are
-  // shared, the rest runs on one thread; each particle's arithmetic is the same on any team, so
-  // the result does not depend on the thread count.
+  // From parallel_min_ particles on, one thread team for all sub-steps (a few hundred each fluid
+  // step): the particle loops are shared, the rest runs on one thread; each particle's arithmetic
+  // is the same on any team, so the result does not depend on the thread count.
   std::exception_ptr error;
-#pragma omp parallel if (n_ >= kParallelMin && omp_get_max_threads() > 1)
-  for (int s = 0; s < steps && !error; ++s) {
-    compute_stress(x_);
-    accumulate_forces(x_, acc_);
+  auto substeps = [&] {
+    for (int s = 0; s < steps && !error; ++s) {
+      compute_stress(x_);
+      accumulate_forces(x_, acc_);
 #pragma omp single
-    try {
-      // an intact solid has no unbonded pair within a spacing: skip the search until a bond broke
-      if (broken_total_ > 0)
-        piece_contacts_ += add_self_contact(pieces_, x_.leftCols(n_), v_.leftCols(n_), mass_, row_,
-                                            col_, pieces_work_, acc_);
-    } catch (...) {
-      error = std::current_exception();
-    }
-    if (error) break;  // every thread sees it after the single's barrier
-#pragma omp for schedule(static)
-    for (Eigen::Index i = 0; i < n_; ++i) {
-      double ax = acc_(0, i), ay = acc_(1, i);
-      if (has_ext) {
-        ax += a_ext(0, i);
-        ay += a_ext(1, i);
+      try {
+        // an intact solid has no unbonded pair within a spacing: no search until a bond broke
+        if (broken_total_ > 0)
+          piece_contacts_ += add_self_contact(pieces_, x_.leftCols(n_), v_.leftCols(n_), mass_,
+                                              row_, col_, pieces_work_, acc_);
+      } catch (...) {
+        error = std::current_exception();
       }
-      v_(0, i) = (v_(0, i) + h * ax) * damp;
-      v_(1, i) = (v_(1, i) + h * ay) * damp;
-      x_(0, i) += h * v_(0, i);
-      x_(1, i) += h * v_(1, i);
-    }
+      if (error) break;  // every thread sees it after the single's barrier
+#pragma omp for schedule(static)
+      for (Eigen::Index i = 0; i < n_; ++i) {
+        double ax = acc_(0, i), ay = acc_(1, i);
+        if (has_ext) {
+          ax += a_ext(0, i);
+          ay += a_ext(1, i);
+        }
+        v_(0, i) = (v_(0, i) + h * ax) * damp;
+        v_(1, i) = (v_(1, i) + h * ay) * damp;
+        x_(0, i) += h * v_(0, i);
+        x_(1, i) += h * v_(1, i);
+      }
 #pragma omp single
-    try {
-      wall_contacts_ += apply_wall_contact(walls_, x_.leftCols(n_), v_.leftCols(n_));
-      update_ghosts();
-      if (breaking) update_bonds();
-    } catch (...) {
-      error = std::current_exception();
+      try {
+        wall_contacts_ += apply_wall_contact(walls_, x_.leftCols(n_), v_.leftCols(n_));
+        update_ghosts();
+        if (breaking) update_bonds();
+      } catch (...) {
+        error = std::current_exception();
+      }
     }
+  };
+  // Without a team the orphaned constructs run serially and skip their barriers; a team of one
+  // (a parallel region whose if clause is false) still syncs at each, with a futex system call.
+  if (n_ >= parallel_min_ && omp_get_max_threads() > 1) {
+#pragma omp parallel
+    substeps();
+  } else {
+    substeps();
   }
   if (error) std::rethrow_exception(error);
   if (v_avg) *v_avg = (x_.leftCols(n_) - xstart_) / dt;

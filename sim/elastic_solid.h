@@ -134,6 +134,11 @@ class ElasticSolid {
   double stable_dt() const;                        // s, cfl * min(dx, dy) / wave_speed()
   const SolidOptions& options() const { return opt_; }
   void set_damping(double per_second) { opt_.damping = per_second; }
+  // Free particles from which advance() shares its sub-steps' particle loops between the threads;
+  // below it they run on one, as six barriers per sub-step cost more than half of a small solid's
+  // loops (bench/solid_bench.cpp, BENCHMARKS.md "Solid sub-steps"). The result is bitwise the same.
+  void set_parallel_min(Eigen::Index particles) { parallel_min_ = particles; }
+  Eigen::Index parallel_min() const { return parallel_min_; }
   // Walls the free particles may not cross (solid_wall_contact.h), applied after every sub-step
   // of advance(); off by default (a standalone solid has no tank).
   void set_wall_contact(const SolidWallContact& c) { walls_ = c; }
@@ -192,6 +197,7 @@ class ElasticSolid {
 
   SolidDesc desc_;
   SolidOptions opt_;
+  Eigen::Index parallel_min_ = 512;  // speed only, so not part of the saved state
   int nx_ = 0, ny_ = 0;
   Eigen::Index n_ = 0;  // free particles; ghosts follow in x_, v_, X_
   double dx_ = 0, dy_ = 0, spacing_ = 0, vol_ = 0, mass_ = 0, re_ = 0;

@@ -7,7 +7,7 @@
 #include "app/shell_command.h"
 
 // bench/ is built with the renderer only (SLOSH_WITH_RENDER)
-#if defined(SLOSH_PPE_BENCH) && defined(SLOSH_RENDER_BENCH)
+#if defined(SLOSH_PPE_BENCH) && defined(SLOSH_RENDER_BENCH) && defined(SLOSH_SOLID_BENCH)
 namespace {
 
 using shell::Result;
@@ -35,8 +35,20 @@ TEST(BenchCli, RenderBenchRejectsAnOptionWithoutItsValue) {
   EXPECT_NE(r.output.find("--frames needs a value"), std::string::npos) << r.output;
 }
 
+TEST(BenchCli, SolidBenchRejectsAnUnknownArgumentAndARepeatWithoutItsValue) {
+  for (const char* args : {"--bogus", "--no-write --repeat"}) {
+    const Result r = run(SLOSH_SOLID_BENCH, args);
+    EXPECT_EQ(r.status, 2) << args;
+    EXPECT_NE(r.output.find("unknown argument or missing value"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("usage:"), std::string::npos) << r.output;
+  }
+  const Result r = run(SLOSH_SOLID_BENCH, "--repeat 0 --no-write");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("--repeat takes a whole number >= 1"), std::string::npos) << r.output;
+}
+
 TEST(BenchCli, HelpPrintsTheUsageAndExitsZero) {
-  for (const char* binary : {SLOSH_PPE_BENCH, SLOSH_RENDER_BENCH}) {
+  for (const char* binary : {SLOSH_PPE_BENCH, SLOSH_RENDER_BENCH, SLOSH_SOLID_BENCH}) {
     const Result r = run(binary, "--help");
     EXPECT_EQ(r.status, 0) << binary;
     EXPECT_EQ(r.output.rfind("usage:", 0), 0u) << r.output;

@@ -1,8 +1,10 @@
 // Unit tests of the elastic solid (sim/elastic_solid.h): objectivity, zero/uniform deformation,
 // bond breaking, time step. References: VALIDATION.md 6 and 8, plane-strain linear elasticity.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -258,6 +260,40 @@ TEST(ElasticSolid, PulledBarBreaksAtBreakStrainAndStaysFinite) {
   EXPECT_TRUE(s.v().allFinite());
   EXPECT_LT(s.v().colwise().norm().maxCoeff(), 0.05 * s.wave_speed());
   EXPECT_GT(s.broken_per_particle().maxCoeff(), 0);
+}
+
+// advance() shares its sub-steps' loops between threads only from set_parallel_min() particles
+// on; the team must give bitwise one thread's result, through breaking, piece contact and walls.
+TEST(ElasticSolid, SubStepsOnATeamAreBitwiseTheOneThreadSubSteps) {
+  SolidDesc d = paper_baffle(5.0e5);
+  d.break_strain = 0.02;
+  SolidWallContact walls;
+  walls.enabled = true;
+  walls.hi = {0.609, 0.345};
+  walls.gap = 2.5e-4;
+  const int before = omp_get_max_threads();
+  auto run = [&](int threads, Eigen::Index parallel_min) {
+    omp_set_num_threads(threads);
+    ElasticSolid s(d, 0.001);
+    s.set_wall_contact(walls);
+    s.set_parallel_min(parallel_min);
+    Eigen::Matrix2Xd a = Eigen::Matrix2Xd::Zero(2, s.size());
+    a.row(0).setConstant(300.0);  // m/s^2: tears the soft baffle at its clamp within ms
+    a.row(1).setConstant(-9.81);
+    for (int k = 0; k < 10; ++k) s.advance(1e-3, a);
+    return s;
+  };
+  const ElasticSolid one = run(1, 0), team = run(2, 0);
+  omp_set_num_threads(before);
+  std::printf("[team] %d bonds broken, %ld piece contacts, %ld wall contacts\n",
+              one.broken_bonds(), one.piece_contacts(), one.wall_contacts());
+  ASSERT_GT(one.broken_bonds(), 0) << "the test means to cover broken bonds too";
+  EXPECT_GT(one.piece_contacts(), 0);
+  EXPECT_EQ(one.broken_bonds(), team.broken_bonds());
+  EXPECT_EQ(one.piece_contacts(), team.piece_contacts());
+  EXPECT_EQ(one.wall_contacts(), team.wall_contacts());
+  EXPECT_TRUE(one.x() == team.x());
+  EXPECT_TRUE(one.v() == team.v());
 }
 
 TEST(ElasticSolid, TipPositionFollowsABentBaffle) {
