@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <numeric>
 #include <random>
@@ -21,6 +20,7 @@
 #include "particle_setup.h"
 #include "pressure_poisson.h"
 #include "pressure_solver.h"
+#include "repeat_options.h"
 
 namespace {
 
@@ -97,36 +97,9 @@ Row measure(double l0, bool shuffled, int repeat) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int repeat = 5;
-  bool write = true;
-  const char* usage =
-      "usage: slosh_ppe_bench [--repeat N] [--no-write]\n"
-      "  --repeat N   solves per configuration, the fastest kept (default 5)\n"
-      "  --no-write   print the rows only; otherwise they also replace BENCHMARKS.md's ppe-bench "
-      "section\n";
-  for (int a = 1; a < argc; ++a) {
-    if (!std::strcmp(argv[a], "--help") || !std::strcmp(argv[a], "-h")) {
-      std::fputs(usage, stdout);
-      return 0;
-    } else if (!std::strcmp(argv[a], "--repeat")) {
-      if (a + 1 >= argc) {
-        std::fprintf(stderr, "slosh_ppe_bench: --repeat needs a value\n%s", usage);
-        return 2;
-      }
-      repeat = std::atoi(argv[++a]);
-      if (repeat < 1) {
-        std::fprintf(stderr, "slosh_ppe_bench: --repeat takes a whole number >= 1, not '%s'\n%s",
-                     argv[a], usage);
-        return 2;
-      }
-    } else if (!std::strcmp(argv[a], "--no-write")) {
-      write = false;
-    } else {
-      // a mistyped option must not run (and overwrite BENCHMARKS.md) as if it were absent
-      std::fprintf(stderr, "slosh_ppe_bench: unknown argument '%s'\n%s", argv[a], usage);
-      return 2;
-    }
-  }
+  slosh::bench::RepeatOptions options{"slosh_ppe_bench", "solves", "ppe-bench", 5};
+  if (const auto status = slosh::bench::parse_repeat_options(argc, argv, options)) return *status;
+  const int repeat = options.repeat;
   std::ostringstream table;
   table << "Rows written by bench/ppe_bench.cpp (`build/bench/slosh_ppe_bench --repeat " << repeat
         << "`): one cold solve of the still oil tank's PPE (0.1 % compression), fastest of the repeats,\n"
@@ -150,8 +123,9 @@ int main(int argc, char** argv) {
       std::fputs(line, stdout);
       table << line;
     }
-  if (!write) return 0;
-  slosh::bench::write_marked_section(std::string(SLOSH_SOURCE_DIR) + "/BENCHMARKS.md", "ppe-bench",
-                                     "## Pressure solve (sim/pressure_solver.*)", table.str());
+  if (!options.write) return 0;
+  slosh::bench::write_marked_section(std::string(SLOSH_SOURCE_DIR) + "/BENCHMARKS.md",
+                                     options.section, "## Pressure solve (sim/pressure_solver.*)",
+                                     table.str());
   return 0;
 }

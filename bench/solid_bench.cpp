@@ -9,14 +9,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <sstream>
 #include <string>
 
 #include "elastic_solid.h"
 #include "machine_info.h"
 #include "markdown_section.h"
+#include "repeat_options.h"
 #include "scene_loader.h"
 
 namespace {
@@ -63,32 +62,9 @@ Timing measure(double spacing, int threads, Eigen::Index parallel_min, int repea
 }  // namespace
 
 int main(int argc, char** argv) {
-  int repeat = 3;
-  bool write = true;
-  const char* usage =
-      "usage: slosh_solid_bench [--repeat N] [--no-write]\n"
-      "  --repeat N   runs per configuration, the fastest kept (default 3)\n"
-      "  --no-write   print the rows only; otherwise they also replace BENCHMARKS.md's solid-bench "
-      "section\n";
-  for (int a = 1; a < argc; ++a) {
-    if (!std::strcmp(argv[a], "--help") || !std::strcmp(argv[a], "-h")) {
-      std::fputs(usage, stdout);
-      return 0;
-    } else if (!std::strcmp(argv[a], "--repeat") && a + 1 < argc) {
-      repeat = std::atoi(argv[++a]);
-      if (repeat < 1) {
-        std::fprintf(stderr, "slosh_solid_bench: --repeat takes a whole number >= 1, not '%s'\n%s",
-                     argv[a], usage);
-        return 2;
-      }
-    } else if (!std::strcmp(argv[a], "--no-write")) {
-      write = false;
-    } else {
-      std::fprintf(stderr, "slosh_solid_bench: unknown argument or missing value '%s'\n%s",
-                   argv[a], usage);
-      return 2;
-    }
-  }
+  slosh::bench::RepeatOptions options{"slosh_solid_bench", "runs", "solid-bench", 3};
+  if (const auto status = slosh::bench::parse_repeat_options(argc, argv, options)) return *status;
+  const int repeat = options.repeat;
   const Eigen::Index default_min = ElasticSolid(paper_baffle(), 1e-3).parallel_min();
   std::ostringstream table;
   table << "Rows written by bench/solid_bench.cpp (`build/bench/slosh_solid_bench --repeat "
@@ -125,9 +101,9 @@ int main(int argc, char** argv) {
     std::fputs("slosh_solid_bench: the team's state differs from one thread's\n", stderr);
     return 1;
   }
-  if (!write) return 0;
+  if (!options.write) return 0;
   slosh::bench::write_marked_section(std::string(SLOSH_SOURCE_DIR) + "/BENCHMARKS.md",
-                                     "solid-bench", "## Solid sub-steps (sim/elastic_solid.*)",
+                                     options.section, "## Solid sub-steps (sim/elastic_solid.*)",
                                      table.str());
   return 0;
 }

@@ -36,15 +36,13 @@ TEST(BenchCli, RenderBenchRejectsAnOptionWithoutItsValue) {
 }
 
 TEST(BenchCli, SolidBenchRejectsAnUnknownArgumentAndARepeatWithoutItsValue) {
-  for (const char* args : {"--bogus", "--no-write --repeat"}) {
-    const Result r = run(SLOSH_SOLID_BENCH, args);
-    EXPECT_EQ(r.status, 2) << args;
-    EXPECT_NE(r.output.find("unknown argument or missing value"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("usage:"), std::string::npos) << r.output;
-  }
-  const Result r = run(SLOSH_SOLID_BENCH, "--repeat 0 --no-write");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("--repeat takes a whole number >= 1"), std::string::npos) << r.output;
+  const Result bogus = run(SLOSH_SOLID_BENCH, "--bogus");
+  EXPECT_EQ(bogus.status, 2);
+  EXPECT_NE(bogus.output.find("unknown argument '--bogus'"), std::string::npos) << bogus.output;
+  EXPECT_NE(bogus.output.find("usage:"), std::string::npos) << bogus.output;
+  const Result bare = run(SLOSH_SOLID_BENCH, "--no-write --repeat");
+  EXPECT_EQ(bare.status, 2);
+  EXPECT_NE(bare.output.find("--repeat needs a value"), std::string::npos) << bare.output;
 }
 
 TEST(BenchCli, HelpPrintsTheUsageAndExitsZero) {
