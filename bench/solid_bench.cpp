@@ -1,8 +1,8 @@
 // Solid sub-step benchmark: the benchmark scene's baffle alone (scenes/baffle_les.json, bonds
-// breaking at 5 % strain) under a sideways load, at the solid spacings of
-// l0 = 4, 3, 2 and 1.4 mm, its sub-steps on one thread and shared by a team of two in the same
-// run (ElasticSolid::set_parallel_min); says which is faster at each size, checks that both end
-// in bitwise the same state, and writes the table into BENCHMARKS.md between the solid-bench
+// breaking at 5 % strain) under a sideways load, at the solid spacings of l0 = 4, 3, 2 and 1.4 mm,
+// its sub-steps on one thread and shared by a team of two in the same run
+// (ElasticSolid::set_parallel_min); says which is faster at each size, checks that both end in
+// bitwise the same state, and writes the table into BENCHMARKS.md between the solid-bench
 // markers. Options: slosh_solid_bench --help.
 #include <omp.h>
 
@@ -37,14 +37,15 @@ SolidDesc paper_baffle() {
       .desc.solids.at(0);
 }
 
-Timing measure(double spacing, int threads, Eigen::Index parallel_min, int repeat) {
+Timing measure(const SolidDesc& baffle, double spacing, int threads, Eigen::Index parallel_min,
+               int repeat) {
   Timing t;
   omp_set_num_threads(threads);
   for (int r = 0; r < repeat; ++r) {
-    ElasticSolid s(paper_baffle(), spacing);
+    ElasticSolid s(baffle, spacing);
     s.set_parallel_min(parallel_min);
     Eigen::Matrix2Xd a = Eigen::Matrix2Xd::Zero(2, s.size());
-    a.row(0).setConstant(30.0);  // m/s^2: bends the baffle by a few mm in the 5 ms
+    a.row(0).setConstant(30.0);  // m/s^2, sideways: the baffle bends, so the stresses are not zero
     a.row(1).setConstant(-9.81);
     long substeps = 0;
     const auto t0 = std::chrono::steady_clock::now();
@@ -65,7 +66,8 @@ int main(int argc, char** argv) {
   slosh::bench::RepeatOptions options{"slosh_solid_bench", "runs", "solid-bench", 3};
   if (const auto status = slosh::bench::parse_repeat_options(argc, argv, options)) return *status;
   const int repeat = options.repeat;
-  const Eigen::Index default_min = ElasticSolid(paper_baffle(), 1e-3).parallel_min();
+  const SolidDesc baffle = paper_baffle();
+  const Eigen::Index default_min = ElasticSolid(baffle, 1e-3).parallel_min();
   std::ostringstream table;
   table << "Rows written by bench/solid_bench.cpp (`build/bench/slosh_solid_bench --repeat "
         << repeat << "`): the baffle of scenes/baffle_les.json alone (break_strain 0.05), under a "
@@ -83,8 +85,8 @@ int main(int argc, char** argv) {
   bool all_same = true;
   for (double l0 : {4e-3, 3e-3, 2e-3, 1.4e-3}) {
     const double spacing = l0 / 4;
-    const Timing one = measure(spacing, 1, default_min, repeat);
-    const Timing team = measure(spacing, 2, 0, repeat);
+    const Timing one = measure(baffle, spacing, 1, default_min, repeat);
+    const Timing team = measure(baffle, spacing, 2, 0, repeat);
     const Eigen::Index n = one.x.cols();
     const bool same = one.x == team.x && one.v == team.v;
     all_same = all_same && same;
