@@ -19,3 +19,9 @@ target_compile_definitions(slosh_step_bench PRIVATE SLOSH_SOURCE_DIR="${PROJECT_
 add_executable(slosh_solid_bench solid_bench.cpp)
 target_link_libraries(slosh_solid_bench PRIVATE slosh_app_lib slosh_warnings OpenMP::OpenMP_CXX)
 target_compile_definitions(slosh_solid_bench PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(slosh_speed_bench speed_bench.cpp)
+target_link_libraries(slosh_speed_bench PRIVATE nlohmann_json::nlohmann_json slosh_warnings)
+target_compile_definitions(slosh_speed_bench PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SLOSH_BINARY="$<TARGET_FILE:slosh>")
+add_dependencies(slosh_speed_bench slosh)

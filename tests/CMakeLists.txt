@@ -28,6 +28,8 @@ if(SLOSH_WITH_RENDER)
   target_compile_definitions(slosh_app_tests PRIVATE
     SLOSH_PPE_BENCH="$<TARGET_FILE:slosh_ppe_bench>"
     SLOSH_RENDER_BENCH="$<TARGET_FILE:slosh_render_bench>"
-    SLOSH_SOLID_BENCH="$<TARGET_FILE:slosh_solid_bench>")
-  add_dependencies(slosh_app_tests slosh_ppe_bench slosh_render_bench slosh_solid_bench)
+    SLOSH_SOLID_BENCH="$<TARGET_FILE:slosh_solid_bench>"
+    SLOSH_SPEED_BENCH="$<TARGET_FILE:slosh_speed_bench>")
+  add_dependencies(slosh_app_tests slosh_ppe_bench slosh_render_bench slosh_solid_bench
+                   slosh_speed_bench)
 endif()

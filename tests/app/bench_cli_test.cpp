@@ -7,7 +7,8 @@
 #include "app/shell_command.h"
 
 // bench/ is built with the renderer only (SLOSH_WITH_RENDER)
-#if defined(SLOSH_PPE_BENCH) && defined(SLOSH_RENDER_BENCH) && defined(SLOSH_SOLID_BENCH)
+#if defined(SLOSH_PPE_BENCH) && defined(SLOSH_RENDER_BENCH) && defined(SLOSH_SOLID_BENCH) && \
+    defined(SLOSH_SPEED_BENCH)
 namespace {
 
 using shell::Result;
@@ -45,8 +46,18 @@ TEST(BenchCli, SolidBenchRejectsAnUnknownArgumentAndARepeatWithoutItsValue) {
   EXPECT_NE(bare.output.find("--repeat needs a value"), std::string::npos) << bare.output;
 }
 
+TEST(BenchCli, SpeedBenchRejectsBadArgumentsBeforeRunningAnything) {
+  for (const char* args : {"--bogus", "--only", "--only nothing", "--scale 0", "--scale",
+                           "--l0 -4", "--slosh /nonexistent/slosh --no-write"}) {
+    const Result r = run(SLOSH_SPEED_BENCH, args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find("slosh_speed_bench:"), std::string::npos) << args << ": " << r.output;
+  }
+}
+
 TEST(BenchCli, HelpPrintsTheUsageAndExitsZero) {
-  for (const char* binary : {SLOSH_PPE_BENCH, SLOSH_RENDER_BENCH, SLOSH_SOLID_BENCH}) {
+  for (const char* binary :
+       {SLOSH_PPE_BENCH, SLOSH_RENDER_BENCH, SLOSH_SOLID_BENCH, SLOSH_SPEED_BENCH}) {
     const Result r = run(binary, "--help");
     EXPECT_EQ(r.status, 0) << binary;
     EXPECT_EQ(r.output.rfind("usage:", 0), 0u) << r.output;

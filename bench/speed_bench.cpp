@@ -1,0 +1,484 @@
+// Whole-run speed of `slosh run`, today's solver paths against the default ones on the same
+// binary, written into BENCHMARKS.md (sections speed-*). Every row is one `slosh run --no-render`
+// process: wall time and peak memory from the operating system (wait4), steps and stage times
+// from its run.json, tip and wave from its probes.csv. Sections:
+//   speed-paths    baffle_les at each --l0 over a window, 1 and 2 threads, "today" (explicit
+//                  solid sub-steps, ICCG) against "default" (the scene's defaults)
+//   speed-step     the paper's fixed dt = 3e-5 s against the adaptive step (default paths)
+//   speed-dambreak dam_break.json at l0 = 2 mm, fixed dt = 1e-4 s, one thread, fluid only
+//   speed-busy     the 4 mm default run with and without another two-thread slosh on the machine
+//   speed-demo     the demo (scenes/baffle_les.json, 6 s, frames and video), default threads
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "machine_info.h"
+#include "markdown_section.h"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+// What "today" means: the explicit solid and the incomplete-Cholesky CG, selected by scene keys.
+const std::vector<std::string> kTodayPaths = {"solids.0.integrator=explicit", "pressure.solver=cg"};
+
+struct Options {
+  std::string slosh = SLOSH_BINARY;
+  std::string out = "/tmp/slosh_speed_bench";
+  std::string markdown = std::string(SLOSH_SOURCE_DIR) + "/BENCHMARKS.md";
+  std::vector<double> l0_mm = {4, 2, 1};
+  double scale = 1;  // multiplies every window
+  std::set<std::string> only;
+  bool write = true;
+};
+
+// the simulated window (s) of the paths section at each spacing: the old paths' cost grows
+// about eightfold per halving of l0
+double paths_window(double l0_mm) {
+  if (l0_mm >= 4) return 1.0;
+  if (l0_mm >= 2) return 0.2;
+  return 0.04;
+}
+
+struct Process {
+  int status = -1;  // exit status, or 128 + signal
+  double wall_s = 0;
+  double peak_mb = 0;
+};
+
+// Runs argv (argv[0] the program) with stdout and stderr into log; waits for it.
+Process run_process(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+    }
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  Process p;
+  if (pid < 0) return p;
+  int status = 0;
+  struct rusage usage {};
+  wait4(pid, &status, 0, &usage);
+  p.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  p.peak_mb = usage.ru_maxrss / 1024.0;
+  p.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return p;
+}
+
+struct Probe {
+  std::vector<double> t, tip, wave;
+};
+
+Probe read_probes(const fs::path& csv) {
+  Probe p;
+  std::ifstream in(csv);
+  std::string line;
+  if (!std::getline(in, line)) return p;
+  std::vector<std::string> names;
+  {
+    std::stringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) names.push_back(c);
+  }
+  auto column = [&](const std::string& n) {
+    return static_cast<int>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
+  const int ct = column("t"), ctip = column("tip_dx"), cw = column("wave_right");
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream r(line);
+    for (std::string c; std::getline(r, c, ',');) f.push_back(c);
+    auto num = [&](int c) {
+      return c < static_cast<int>(f.size()) && !f[c].empty() ? std::stod(f[c]) : NAN;
+    };
+    p.t.push_back(num(ct));
+    p.tip.push_back(num(ctip));
+    p.wave.push_back(num(cw));
+  }
+  return p;
+}
+
+double half_range(const std::vector<double>& y) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double v : y)
+    if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  return hi >= lo ? (hi - lo) / 2 : NAN;
+}
+
+double max_of(const std::vector<double>& y) {
+  double hi = -INFINITY;
+  for (double v : y)
+    if (std::isfinite(v)) hi = std::max(hi, v);
+  return std::isfinite(hi) ? hi : NAN;
+}
+
+// largest |a - b| over the common probe times (both runs write rows at the same interval)
+double max_difference(const Probe& a, const Probe& b) {
+  double d = 0;
+  std::map<long, double> at;
+  for (std::size_t i = 0; i < b.t.size(); ++i) at[std::lround(b.t[i] * 1e6)] = b.tip[i];
+  for (std::size_t i = 0; i < a.t.size(); ++i) {
+    const auto it = at.find(std::lround(a.t[i] * 1e6));
+    if (it != at.end() && std::isfinite(a.tip[i]) && std::isfinite(it->second))
+      d = std::max(d, std::abs(a.tip[i] - it->second));
+  }
+  return d;
+}
+
+struct Result {
+  std::string label;
+  Process proc;
+  long steps = 0;
+  double simulated_s = 0, particles = 0;
+  std::map<std::string, double> stage_s;
+  Probe probes;
+  bool ok() const { return proc.status == 0 && steps > 0; }
+  double ms_per_step(const std::string& stage) const {
+    const auto it = stage_s.find(stage);
+    return it == stage_s.end() || steps == 0 ? NAN : 1e3 * it->second / steps;
+  }
+  double wall_per_simulated() const { return proc.wall_s / simulated_s; }
+  double mega_particle_steps_per_s() const { return 1e-6 * particles * steps / proc.wall_s; }
+};
+
+class Bench {
+ public:
+  explicit Bench(Options o) : o_(std::move(o)) { fs::create_directories(o_.out); }
+
+  // one `slosh run` of scene with the given settings into OUT/name
+  Result run(const std::string& name, const std::string& scene, const std::vector<std::string>& sets,
+             int threads, bool render = false) {
+    const fs::path dir = fs::path(o_.out) / name;
+    fs::remove_all(dir);
+    std::vector<std::string> args = {o_.slosh, "run", std::string(SLOSH_SOURCE_DIR) + "/" + scene,
+                                     "--out", dir.string()};
+    if (threads > 0) args.insert(args.end(), {"--threads", std::to_string(threads)});
+    if (!render) args.push_back("--no-render");
+    for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+    std::cerr << "speed_bench: " << name << " ..." << std::flush;
+    fs::create_directories(dir);
+    Result r;
+    r.label = name;
+    r.proc = run_process(args, dir / "slosh.log");
+    std::ifstream rj(dir / "run.json");
+    if (rj) {
+      json j;
+      try {
+        rj >> j;
+        r.steps = j["timing"]["steps"].get<long>();
+        r.simulated_s = j["timing"]["simulated_s"].get<double>();
+        for (auto& [k, v] : j["timing"]["stages_s"].items()) r.stage_s[k] = v.get<double>();
+        // the particles of the fluid state the PPE and the neighbour lists run over
+        r.particles = j["particles"]["fluid"].get<double>() + j["particles"]["wall"].get<double>();
+      } catch (const std::exception&) {
+      }
+    }
+    r.probes = read_probes(dir / "probes.csv");
+    std::cerr << " exit " << r.proc.status << ", " << fmt(r.proc.wall_s, 1) << " s\n";
+    if (!r.ok()) failures_.push_back(name + " (exit " + std::to_string(r.proc.status) + ", see " +
+                                     (dir / "slosh.log").string() + ")");
+    return r;
+  }
+
+  const std::vector<std::string>& failures() const { return failures_; }
+  const Options& options() const { return o_; }
+
+  static std::string fmt(double v, int digits) {
+    if (!std::isfinite(v)) return "-";
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*f", digits, v);
+    return b;
+  }
+
+ private:
+  Options o_;
+  std::vector<std::string> failures_;
+};
+
+std::string percent(double a, double b) {
+  return std::isfinite(a) && std::isfinite(b) && b != 0 ? Bench::fmt(100 * (a - b) / b, 1) : "-";
+}
+
+std::string context(const std::string& what, const std::string& command) {
+  return what + " `" + command + "` on " + slosh::bench::cpu_model() + ", " +
+         std::to_string(sysconf(_SC_NPROCESSORS_ONLN)) + " cores, 1-min load " +
+         slosh::bench::load_average() + " at the end.\n\n";
+}
+
+std::string stage_cells(const Result& r) {
+  return Bench::fmt(r.ms_per_step("neighbours"), 2) + " | " +
+         Bench::fmt(r.ms_per_step("explicit_forces"), 2) + " | " +
+         Bench::fmt(r.ms_per_step("pressure"), 2) + " | " + Bench::fmt(r.ms_per_step("solid"), 2) +
+         " | " + Bench::fmt(r.ms_per_step("correction"), 2) + " | " +
+         Bench::fmt(1e3 * r.proc.wall_s / std::max(1L, r.steps), 2);
+}
+
+std::string paths_section(Bench& b, const std::string& command) {
+  std::string rows;
+  for (double l0 : b.options().l0_mm) {
+    const double window = paths_window(l0) * b.options().scale;
+    const std::vector<std::string> base = {"resolution.l0=" + Bench::fmt(l0 / 1000, 4),
+                                           "time.end=" + Bench::fmt(window, 4)};
+    for (int threads : {1, 2}) {
+      std::vector<std::string> today = base;
+      today.insert(today.end(), kTodayPaths.begin(), kTodayPaths.end());
+      const std::string tag = Bench::fmt(l0, 1) + "mm-" + std::to_string(threads) + "t";
+      const Result old = b.run("paths-" + tag + "-today", "scenes/baffle_les.json", today, threads);
+      const Result now = b.run("paths-" + tag + "-default", "scenes/baffle_les.json", base, threads);
+      for (const Result* r : {&old, &now}) {
+        const bool is_new = r == &now;
+        rows += "| " + Bench::fmt(l0, 1) + " | " + (is_new ? "default" : "today") + " | " +
+                std::to_string(threads) + " | " + Bench::fmt(window, 3) + " | " +
+                Bench::fmt(r->particles, 0) + " | " + std::to_string(r->steps) + " | " +
+                Bench::fmt(r->wall_per_simulated(), 1) + " | " +
+                Bench::fmt(r->mega_particle_steps_per_s(), 3) + " | " + stage_cells(*r) + " | " +
+                Bench::fmt(r->proc.peak_mb, 0) + " | " +
+                (is_new ? Bench::fmt(now.proc.wall_s / old.proc.wall_s, 3) : "1") + " | " +
+                Bench::fmt(1e3 * half_range(r->probes.tip), 3) + " | " +
+                (is_new ? percent(half_range(now.probes.tip), half_range(old.probes.tip)) : "") +
+                " | " + Bench::fmt(1e3 * max_of(r->probes.wave), 2) + " | " +
+                (is_new ? percent(max_of(now.probes.wave), max_of(old.probes.wave)) : "") + " |\n";
+      }
+    }
+  }
+  return context("Written by bench/speed_bench.cpp:", command) +
+         "`scenes/baffle_les.json` from rest over the window at each spacing, rendering off; "
+         "\"today\" adds `--set " + kTodayPaths[0] + " --set " + kTodayPaths[1] +
+         "` (explicit solid sub-steps, ICCG), \"default\" runs the scene as it is; both rows of "
+         "a pair one after the other on the same binary. Particles: fluid + wall + dummy (the "
+         "PPE's and the lists' particles). ms per step by stage (run.json timing.stages_s), the "
+         "step's total from the process's wall time; peak memory from the operating system; "
+         "tip half range and the largest wave_right over the window, and the default's "
+         "difference from today's in %.\n\n"
+         "| l0 (mm) | paths | threads | window (s) | particles | steps | wall s per simulated s "
+         "| M particle-steps/s | neighbours ms | explicit ms | pressure ms | solid ms | collision "
+         "ms | step ms | peak MB | wall / today's | tip half range (mm) | change (%) | max "
+         "wave_right (mm) | change (%) |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n" +
+         rows;
+}
+
+std::string step_section(Bench& b, const std::string& command) {
+  const double window = 0.3 * b.options().scale;
+  const std::vector<std::string> base = {"time.end=" + Bench::fmt(window, 4)};
+  std::vector<std::string> fixed = base;
+  fixed.push_back("time.fixed_dt=3e-5");
+  const Result adaptive = b.run("step-adaptive", "scenes/baffle_les.json", base, 2);
+  const Result paper = b.run("step-fixed-3e-5", "scenes/baffle_les.json", fixed, 2);
+  std::string rows;
+  for (const Result* r : {&adaptive, &paper})
+    rows += "| " + std::string(r == &paper ? "fixed 3e-5 s" : "adaptive") + " | " +
+            std::to_string(r->steps) + " | " + Bench::fmt(r->wall_per_simulated(), 1) + " | " +
+            stage_cells(*r) + " | " + Bench::fmt(r->proc.wall_s / adaptive.proc.wall_s, 2) +
+            " | " + Bench::fmt(1e3 * half_range(r->probes.tip), 3) + " | " +
+            (r == &paper ? Bench::fmt(1e3 * max_difference(paper.probes, adaptive.probes), 3)
+                         : "") +
+            " |\n";
+  return context("Written by bench/speed_bench.cpp:", command) +
+         "`scenes/baffle_les.json` at l0 = 4 mm from rest to t = " + Bench::fmt(window, 2) +
+         " s on 2 threads, rendering off: the paper's fixed step against the adaptive one "
+         "(Courant 0.2, at most 1 ms). Tip difference: the largest |tip_dx| difference at the "
+         "common probe times.\n\n"
+         "| step | steps | wall s per simulated s | neighbours ms | explicit ms | pressure ms | "
+         "solid ms | collision ms | step ms | wall / adaptive's | tip half range (mm) | max "
+         "tip difference (mm) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n" +
+         rows;
+}
+
+std::string dambreak_section(Bench& b, const std::string& command) {
+  const double window = 0.2 * b.options().scale;
+  const std::vector<std::string> base = {"resolution.l0=0.002", "time.fixed_dt=1e-4",
+                                         "time.end=" + Bench::fmt(window, 4)};
+  std::vector<std::string> iccg = base;
+  iccg.push_back("pressure.solver=cg");
+  const Result old = b.run("dambreak-today", "scenes/dam_break.json", iccg, 1);
+  const Result now = b.run("dambreak-default", "scenes/dam_break.json", base, 1);
+  std::string rows;
+  for (const Result* r : {&old, &now})
+    rows += "| " + std::string(r == &now ? "default" : "today (ICCG)") + " | " +
+            Bench::fmt(r->particles, 0) + " | " + std::to_string(r->steps) + " | " +
+            Bench::fmt(r->mega_particle_steps_per_s(), 3) + " | " + stage_cells(*r) + " | " +
+            Bench::fmt(r->proc.peak_mb, 0) + " | " +
+            Bench::fmt(r->proc.wall_s / old.proc.wall_s, 3) + " |\n";
+  return context("Written by bench/speed_bench.cpp:", command) +
+         "`scenes/dam_break.json` at l0 = 2 mm, fixed dt = 1e-4 s, to t = " +
+         Bench::fmt(window, 2) +
+         " s on one thread, rendering off: particle-steps per second, to compare with other "
+         "MPS codes (fluid only; particles: fluid + wall + dummy).\n\n"
+         "| pressure solver | particles | steps | M particle-steps/s | neighbours ms | explicit "
+         "ms | pressure ms | solid ms | collision ms | step ms | peak MB | wall / today's |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|\n" +
+         rows;
+}
+
+std::string busy_section(Bench& b, const std::string& command) {
+  const double window = 0.5 * b.options().scale;
+  const std::vector<std::string> base = {"time.end=" + Bench::fmt(window, 4)};
+  std::string rows;
+  for (int threads : {1, 2, 0}) {
+    const std::string t = threads ? std::to_string(threads) : "default";
+    const Result quiet = b.run("busy-quiet-" + t, "scenes/baffle_les.json", base, threads);
+    // the other job: a two-thread run of the same scene, long enough to outlast the measured one
+    const fs::path other = fs::path(b.options().out) / "busy-other";
+    fs::remove_all(other);
+    fs::create_directories(other);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const int fd = ::open((other / "slosh.log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) dup2(fd, 1), dup2(fd, 2);
+      const std::string scene = std::string(SLOSH_SOURCE_DIR) + "/scenes/baffle_les.json";
+      execl(b.options().slosh.c_str(), b.options().slosh.c_str(), "run", scene.c_str(), "--out",
+            other.c_str(), "--no-render", "--threads", "2", "--checkpoint-every", "0", "--set",
+            "time.end=1000", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    sleep(2);  // let it get past its set-up
+    const Result busy = b.run("busy-loaded-" + t, "scenes/baffle_les.json", base, threads);
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+    rows += "| " + t + " | " + Bench::fmt(quiet.proc.wall_s, 2) + " | " +
+            Bench::fmt(busy.proc.wall_s, 2) + " | " +
+            Bench::fmt(busy.proc.wall_s / quiet.proc.wall_s, 2) + " |\n";
+  }
+  return context("Written by bench/speed_bench.cpp:", command) +
+         "`scenes/baffle_les.json` at l0 = 4 mm from rest to t = " + Bench::fmt(window, 2) +
+         " s, rendering off, once on a quiet machine and once while another `slosh run` of the "
+         "same scene on two threads keeps both cores busy. \"default\": no --threads (slosh "
+         "picks).\n\n| threads | quiet wall s | busy wall s | busy / quiet |\n|---|---|---|---|\n" +
+         rows;
+}
+
+std::string demo_section(Bench& b, const std::string& command) {
+  std::vector<std::string> sets;
+  if (b.options().scale != 1) sets.push_back("time.end=" + Bench::fmt(6 * b.options().scale, 3));
+  const Result demo = b.run("demo", "scenes/baffle_les.json", sets, 0, true);
+  return context("Written by bench/speed_bench.cpp:", command) +
+         "The demo of `bash scripts/demo.sh` once built: `slosh run scenes/baffle_les.json` (6 s "
+         "at l0 = 4 mm, frames and video), default threads.\n\n"
+         "| simulated s | steps | wall s (whole process) | wall s per simulated s | peak MB |\n"
+         "|---|---|---|---|---|\n| " +
+         Bench::fmt(demo.simulated_s, 2) + " | " + std::to_string(demo.steps) + " | " +
+         Bench::fmt(demo.proc.wall_s, 1) + " | " + Bench::fmt(demo.wall_per_simulated(), 1) +
+         " | " + Bench::fmt(demo.proc.peak_mb, 0) + " |\n";
+}
+
+const char* kUsage =
+    "usage: slosh_speed_bench [--only SECTION ...] [--l0 MM ...] [--scale F] [--slosh PATH] "
+    "[--out DIR] [--no-write]\n"
+    "  --only S     run only these sections: paths step dambreak busy demo (default: all)\n"
+    "  --l0 MM      spacings of the paths section in mm (default 4 2 1)\n"
+    "  --scale F    multiply every simulated window by F (default 1; small for a smoke run)\n"
+    "  --slosh P    the slosh binary (default: the one built with this driver)\n"
+    "  --out DIR    where the runs go (default /tmp/slosh_speed_bench)\n"
+    "  --no-write   print the tables only; otherwise they replace BENCHMARKS.md's speed-* "
+    "sections\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  const std::set<std::string> sections = {"paths", "step", "dambreak", "busy", "demo"};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::optional<std::string> {
+      if (i + 1 >= argc || std::string(argv[i + 1]).rfind("--", 0) == 0) return std::nullopt;
+      return std::string(argv[++i]);
+    };
+    auto bad = [&](const std::string& why) {
+      std::cerr << "slosh_speed_bench: " << why << "\n" << kUsage;
+      return 2;
+    };
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    } else if (a == "--no-write") {
+      o.write = false;
+    } else if (a == "--only" || a == "--l0") {
+      const bool only = a == "--only";
+      if (only) o.only.clear(); else o.l0_mm.clear();
+      for (auto v = value(); v; v = value()) {
+        if (only) {
+          if (!sections.count(*v)) return bad("unknown section '" + *v + "'");
+          o.only.insert(*v);
+        } else {
+          char* end = nullptr;
+          const double mm = std::strtod(v->c_str(), &end);
+          if (*end || !(mm > 0 && mm < 100)) return bad("--l0 takes spacings in mm, not '" + *v + "'");
+          o.l0_mm.push_back(mm);
+        }
+      }
+      if (only ? o.only.empty() : o.l0_mm.empty()) return bad(a + " needs a value");
+    } else if (a == "--scale" || a == "--slosh" || a == "--out") {
+      const auto v = value();
+      if (!v) return bad(a + " needs a value");
+      if (a == "--scale") {
+        char* end = nullptr;
+        o.scale = std::strtod(v->c_str(), &end);
+        if (*end || !(o.scale > 0 && o.scale <= 100)) return bad("--scale takes a number in (0, 100]");
+      } else if (a == "--slosh") {
+        o.slosh = *v;
+      } else {
+        o.out = *v;
+      }
+    } else {
+      return bad("unknown argument '" + a + "'");
+    }
+  }
+  if (o.only.empty()) o.only = sections;
+  if (access(o.slosh.c_str(), X_OK) != 0) {
+    std::cerr << "slosh_speed_bench: no slosh binary at " << o.slosh << " (build it, or --slosh)\n";
+    return 2;
+  }
+  const std::string command = slosh::bench::command_line("slosh_speed_bench", argc, argv);
+  Bench b(o);
+  struct Section {
+    const char* key;
+    const char* heading;
+    std::string (*make)(Bench&, const std::string&);
+  };
+  const Section all[] = {
+      {"paths", "## Whole runs: today's paths against the defaults (speed-paths)", paths_section},
+      {"step", "## Whole runs: the paper's fixed step against the adaptive one (speed-step)",
+       step_section},
+      {"dambreak", "## Whole runs: the dam break, fluid only (speed-dambreak)", dambreak_section},
+      {"busy", "## Whole runs on a busy machine (speed-busy)", busy_section},
+      {"demo", "## The demo (speed-demo)", demo_section},
+  };
+  for (const Section& s : all) {
+    if (!o.only.count(s.key)) continue;
+    const std::string body = s.make(b, command);
+    std::cout << s.heading << "\n\n" << body << "\n";
+    if (o.write) slosh::bench::write_marked_section(o.markdown, std::string("speed-") + s.key,
+                                                    s.heading, body);
+  }
+  for (const auto& f : b.failures()) std::cerr << "slosh_speed_bench: run failed: " << f << "\n";
+  return b.failures().empty() ? 0 : 1;
+}
