@@ -151,9 +151,10 @@ FrontComparison compare_front(const StudyRun& run,
     const double a = std::clamp((t - f.t[k - 1]) / (f.t[k] - f.t[k - 1]), 0.0, 1.0);
     out.points.push_back({t_star, ((1 - a) * f.y[k - 1] + a * f.y[k]) / L, z_ref});
   }
-  const std::size_t n = out.points.size();
-  if (n >= 3) {
-    const FrontPoint &p = out.points[n - 3], &q = out.points[n - 1];
+  std::size_t first = 0;
+  while (first < out.points.size() && out.points[first].t_star < 1.5) ++first;
+  if (first + 1 < out.points.size()) {
+    const FrontPoint &p = out.points[first], &q = out.points.back();
     out.speed = (q.z - p.z) / (q.t_star - p.t_star);
     out.speed_ref = (q.z_ref - p.z_ref) / (q.t_star - p.t_star);
   }
@@ -172,6 +173,40 @@ std::vector<std::pair<double, double>> read_pairs_csv(const std::string& path) {
     double a, b;
     char comma;
     if (ss >> a >> comma >> b) rows.emplace_back(a, b);
+  }
+  return rows;
+}
+
+std::vector<std::pair<double, double>> read_csv_columns(const std::string& path,
+                                                        const std::string& a,
+                                                        const std::string& b) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot be read");
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::istringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    return cells;
+  };
+  std::string line;
+  while (std::getline(in, line) && (line.empty() || line[0] == '#')) {
+  }
+  const std::vector<std::string> header = split(line);
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw std::runtime_error(path + ": no column \"" + name + "\"");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t ca = column(a), cb = column(b);
+  std::vector<std::pair<double, double>> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = split(line);
+    if (cells.size() <= std::max(ca, cb)) continue;
+    try {
+      rows.emplace_back(std::stod(cells[ca]), std::stod(cells[cb]));
+    } catch (const std::exception&) {
+      throw std::runtime_error(path + ": not a number in the row \"" + line + "\"");
+    }
   }
   return rows;
 }

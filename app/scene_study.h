@@ -66,8 +66,8 @@ struct FrontPoint {
 };
 struct FrontComparison {
   std::vector<FrontPoint> points;
-  // dZ/dt* over the last three points (t* = 1.54-2.32 on the Koshizuka-Oka data): the front's
-  // speed over sqrt(2 g L), which is sqrt(g H) for the L x 2L column
+  // dZ/dt* from the first point at t* >= 1.5 to the last (t* = 1.54-2.32 on the Koshizuka-Oka
+  // data): the front's speed over sqrt(2 g L), which is sqrt(g H) for the L x 2L column
   double speed = 0, speed_ref = 0;
 };
 FrontComparison compare_front(const StudyRun& run,
@@ -77,5 +77,9 @@ FrontComparison compare_front(const StudyRun& run,
 // Rows "a,b" of a CSV file; lines starting with '#' or a letter are skipped. Throws
 // std::runtime_error naming the file when it cannot be read.
 std::vector<std::pair<double, double>> read_pairs_csv(const std::string& path);
+// The columns named a and b (by the header row, the first line that is not a '#' comment) of a
+// CSV file, as pairs. Throws std::runtime_error naming the file and the column when one is missing.
+std::vector<std::pair<double, double>> read_csv_columns(const std::string& path,
+                                                        const std::string& a, const std::string& b);
 
 }  // namespace slosh::app

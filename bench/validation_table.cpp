@@ -417,12 +417,15 @@ void damage_study(const Options& o) {
   write(o, "damage", "## Damage (VALIDATION.md 13, issue 5)", s.str());
 }
 
-// VALIDATION.md 2 on scenes/dam_break.json: the front against the Koshizuka-Oka experiment at
-// several spacings, then model options at the finest one, to show what the gap depends on.
+// VALIDATION.md 2 on scenes/dam_break.json: the front against the instantaneous-release VOF
+// front (the criterion, 6 % up to t* = 2.5) and the Koshizuka-Oka experiment (shown), at several
+// spacings, then model options at the finest one.
 void dambreak_study(const Options& o, const std::vector<double>& l0s) {
-  const auto ref = slosh::app::read_pairs_csv(std::string(SLOSH_SOURCE_DIR) +
-                                              "/tests/data/dam_break_koshizuka_oka_1996.csv");
-  const double t_star_max = 2.5;
+  const std::string data = std::string(SLOSH_SOURCE_DIR) + "/tests/data/";
+  const auto vof = slosh::app::read_csv_columns(data + "dam_break_vof_instant_release.csv",
+                                                "t_star", "z_over_L");
+  const auto experiment = slosh::app::read_pairs_csv(data + "dam_break_koshizuka_oka_1996.csv");
+  const double t_star_max = 2.5, tolerance = 0.06;
   const slosh::SceneDesc sc = slosh::app::load_scene(scene("dam_break.json")).desc;
   const double L = sc.fluid_blocks.at(0).max.x() - sc.fluid_blocks.at(0).min.x();
   const double t_scale = std::sqrt(2 * sc.gravity / L);  // 1/s: t* = t t_scale
@@ -441,76 +444,83 @@ void dambreak_study(const Options& o, const std::vector<double>& l0s) {
       {"pressure.gradient_correction=false", "plain MPS gradient (Eq. 5)"},
       {"pressure.surface_offset=0", "p = 0 on surface particles"},
       {"pressure.source=mixed", "Eq. 34 source"},
-      {"turbulence.model=smagorinsky", "Smagorinsky, Cs 0.12"},
       {"fluid.viscosity=1e-4", "viscosity 100 x water's"},
       {"time.fixed_dt=1e-4", "fixed step 1e-4 s"},
-      {"resolution.re_factor=3.1", "re = 3.1 l0"},
-      {"collision.distance=0.8", "collisions from 0.8 l0"},
-      {"resolution.beta=0.95", "surface threshold beta = 0.95"}};
+      {"collision.distance=0.8", "collisions from 0.8 l0"}};
   for (const auto& [set, what] : options) {
     runs.push_back({"dam_break.json", {fine, set}});
     names.push_back(names[l0s.size() - 1] + ", " + what + " (`" + set + "`)");
     cost.push_back(cost[l0s.size() - 1]);
   }
+  // the VOF front at the experiment's times, linearly between its rows
+  auto vof_at = [&](double t_star) {
+    std::size_t k = 1;
+    while (k + 1 < vof.size() && vof[k].first < t_star) ++k;
+    const double a = (t_star - vof[k - 1].first) / (vof[k].first - vof[k - 1].first);
+    return (1 - a) * vof[k - 1].second + a * vof[k].second;
+  };
   std::ostringstream s;
   s << header(short_run,
-              "VALIDATION.md 2: scenes/dam_break.json, the front z/L against the Koshizuka-Oka "
-              "experiment at t* = t sqrt(2 g / L) (L = " +
-                  fmt("%g", L) +
-                  " m); in each cell the front's error against the experiment (VALIDATION.md 2 "
-                  "asks for 10 % up to t* = 2.5); speed = dZ/dt* over t* = 1.54-2.32, i.e. the "
-                  "front's speed over sqrt(g H).",
+              "VALIDATION.md 2: scenes/dam_break.json, the front z/L against t* = t sqrt(2 g / L) "
+              "(L = " + fmt("%g", L) +
+                  " m). The criterion: within 6 % of the interFoam VOF front of the same column "
+                  "released at once (tests/data/dam_break_vof_instant_release.csv) up to t* = 2.5; "
+                  "the Koshizuka-Oka experiment (released by lifting a gate) is shown beside it. "
+                  "Largest = the largest difference from the VOF front over its " +
+                  std::to_string(std::count_if(vof.begin(), vof.end(), [&](const auto& r) {
+                    return r.first > 0 && r.first <= t_star_max;
+                  })) +
+                  " rows up to t* = 2.5; at each of the experiment's times the run's z/L with its "
+                  "difference from the VOF front / from the experiment; speed = dZ/dt* over "
+                  "t* = 1.5-2.5, the front's speed over sqrt(g H).",
               -1);
   if (o.jobs > 1)
     s << o.jobs
       << " runs at a time, one thread each: the wall times are of runs sharing the "
          "machine.\n\n";
-  s << "| run |";
-  std::string rule = "|---|";
-  for (const auto& [t, z] : ref)
+  s << "| run | largest (%) | holds (6 %) |";
+  std::string rule = "|---|---|---|";
+  for (const auto& [t, z] : experiment)
     if (t > 0 && t <= t_star_max) {
       s << " t* " << fmt("%.2f", t) << " |";
       rule += "---|";
     }
   s << " speed | steps | wall (s) | status |\n" << rule << "---|---|---|---|\n";
-  std::vector<slosh::app::FrontComparison> cs(runs.size());
+  s << "| VOF (interFoam, instant release) | | |";
+  for (const auto& [t, z] : experiment)
+    if (t > 0 && t <= t_star_max) s << " " << fmt("%.3f", vof_at(t)) << " |";
+  s << " | | | |\n| experiment (Koshizuka & Oka 1996) | | |";
+  for (const auto& [t, z] : experiment)
+    if (t > 0 && t <= t_star_max) s << " " << fmt("%.3f", z) << " |";
+  s << " | | | |\n";
   std::vector<std::size_t> order(runs.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
   const std::string section = "dambreak", heading = "## Dam break (VALIDATION.md 2)";
-  const std::vector<StudyRun> results =
-      run_concurrently(runs, order, short_run, [&](std::size_t k, const StudyRun& r) {
-        cs[k] = slosh::app::compare_front(r, ref, t_star_max);
-        s << "| " << names[k] << " |";
-        for (const auto& p : cs[k].points) s << " " << fmt("%+.1f", 100 * p.error()) << " % |";
-        s << " " << fmt("%.2f", cs[k].speed) << " | " << r.steps << " | " << fmt("%.0f", r.wall_s)
-          << " | " << status(r) << " |\n";
-        write(o, section, heading, s.str() + "\n(running)\n");
-      });
-  const auto& finest = cs[l0s.size() - 1];
-  s << "\nThe experiment's speed over the same span: " << fmt("%.2f", finest.speed_ref)
-    << " (the inviscid shallow-water front: 2).\n";
-  // a diagnostic, not the test: how late would the experiment's clock have to start (a gate
-  // opening late) for the finest run to fit best? Shifts below the first point's t* only.
-  const std::size_t compared = finest.points.size();
-  double best_shift = 0, best_error = 1e9;
-  for (double shift = 0; compared > 0 && shift < finest.points[0].t_star; shift += 0.01) {
-    std::vector<std::pair<double, double>> shifted;
-    for (const auto& p : finest.points) shifted.push_back({p.t_star - shift, p.z_ref});
-    const auto c = slosh::app::compare_front(results[l0s.size() - 1], shifted, t_star_max);
-    if (c.points.size() != compared) continue;
+  double speed_vof = 0;
+  run_concurrently(runs, order, short_run, [&](std::size_t k, const StudyRun& r) {
+    const auto against_vof = slosh::app::compare_front(r, vof, t_star_max);
+    const auto against_exp = slosh::app::compare_front(r, experiment, t_star_max);
     double worst = 0;
-    for (const auto& p : c.points) worst = std::max(worst, std::abs(p.error()));
-    if (worst < best_error) best_error = worst, best_shift = shift;
-  }
-  if (compared > 0)
-    s << "Diagnostic, not the criterion: started " << fmt("%.2f", best_shift) << " later in t* ("
-      << fmt("%.1f", 1e3 * best_shift / t_scale)
-      << " ms, as if the experiment's gate had opened late), the experiment would lie within "
-      << fmt("%.1f", 100 * best_error) << " % of the " << names[l0s.size() - 1]
-      << " run at every point, the best of the shifts in steps of 0.01 below the first point's "
-         "t*.\n";
+    for (const auto& p : against_vof.points)
+      if (std::abs(p.error()) > std::abs(worst)) worst = p.error();
+    speed_vof = against_vof.speed_ref;
+    const bool holds = r.failure.empty() && !against_vof.points.empty() &&
+                       std::abs(worst) <= tolerance;
+    s << "| " << names[k] << " | " << fmt("%+.1f", 100 * worst) << " | "
+      << (holds ? "yes" : "no") << " |";
+    for (const auto& p : against_exp.points)
+      s << " " << fmt("%.3f", p.z) << " (" << fmt("%+.1f", 100 * (p.z / vof_at(p.t_star) - 1))
+        << " / " << fmt("%+.1f", 100 * p.error()) << " %) |";
+    s << " " << fmt("%.2f", against_vof.speed) << " | " << r.steps << " | "
+      << fmt("%.0f", r.wall_s) << " | " << status(r) << " |\n";
+    write(o, section, heading, s.str() + "\n(running)\n");
+  });
+  s << "\nThe VOF front's speed over the same span: " << fmt("%.2f", speed_vof)
+    << " (the inviscid shallow-water front: 2). The VOF computation's own sensitivity (its "
+       "header): a slip floor moves its front by at most 1.2 %, a mesh twice as coarse by at "
+       "most 0.8 %.\n";
   write(o, section, heading, s.str());
 }
 

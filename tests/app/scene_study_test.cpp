@@ -146,4 +146,23 @@ TEST(SceneStudy, ReadsReferencePairsAndNamesAMissingFile) {
   }
 }
 
+TEST(SceneStudy, ReadsNamedColumnsAndNamesAMissingOne) {
+  const auto path = std::filesystem::temp_directory_path() / "slosh_columns_test.csv";
+  {
+    std::ofstream f(path);
+    f << "# a comment, with a comma\nt_s,t_star,z_over_L\n0.000,0.0000,1.0000\n0.002,0.0232,1.0003\n";
+  }
+  const auto rows = slosh::app::read_csv_columns(path.string(), "t_star", "z_over_L");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(rows[1].first, 0.0232);
+  EXPECT_DOUBLE_EQ(rows[1].second, 1.0003);
+  try {
+    slosh::app::read_csv_columns(path.string(), "t_star", "front");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no column \"front\""), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 }  // namespace
