@@ -134,6 +134,46 @@ TEST(NeighbourList, SkinKeepsTheListExactUntilAParticleMovedHalfOfIt) {
   EXPECT_EQ(nl.builds(), 2);
 }
 
+// The entries are exactly (bitwise) what the positions give: x_j - x_i, its square and
+// kernel_weight (the search and the refresh compute the weights two at a time), after a search
+// and after refreshes in which some particles moved (as fluid among fixed walls) or only two (as
+// in a collision correction): pairs of two unmoved particles are kept, the others recomputed.
+TEST(NeighbourList, EntriesAreBitwiseWhatThePositionsGive) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.05, 0.05), step(-1, 1);
+  const int count = 700;
+  Eigen::Matrix2Xd x(2, count);
+  for (int i = 0; i < count; ++i) x.col(i) = Eigen::Vector2d(u(rng), u(rng));
+  const double re = 2.1 * kL0, re_lap = 3.1 * kL0, skin = 0.5 * kL0;
+  NeighbourList nl;
+  nl.set_box(Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.1, 0.1), re, re_lap, skin);
+  nl.build(x);
+  auto expect_exact = [&](const char* when) {
+    std::size_t total = 0;
+    for (int i = 0; i < count; ++i) {
+      total += static_cast<std::size_t>(nl.count(i));
+      for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
+        const double dx = x(0, nb->j) - x(0, i), dy = x(1, nb->j) - x(1, i);
+        const double r2 = dx * dx + dy * dy;
+        ASSERT_EQ(nb->dx, dx) << when << ": pair " << i << ", " << nb->j;
+        ASSERT_EQ(nb->dy, dy) << when;
+        ASSERT_EQ(nb->r2, r2) << when;
+        ASSERT_EQ(nb->w, kernel_weight(std::sqrt(r2), re)) << when;
+        ASSERT_EQ(nb->w_lap, kernel_weight(std::sqrt(r2), re_lap)) << when;
+      }
+    }
+    EXPECT_EQ(total, nl.total()) << when;
+  };
+  expect_exact("searched");
+  for (int round = 0; round < 3; ++round) {
+    for (int i = 0; i < count; ++i)
+      if (round == 0 ? i % 3 == 0 : (i == 4 + round || i == 301))
+        x.col(i) += 0.1 * skin * Eigen::Vector2d(step(rng), step(rng));
+    EXPECT_FALSE(nl.update(x)) << "searched at round " << round;
+    expect_exact(round == 0 ? "a third moved" : "two moved");
+  }
+}
+
 TEST(NeighbourList, ParticleOutsideTheBoxIsAnError) {
   Eigen::Matrix2Xd x(2, 1);
   x.col(0) = Eigen::Vector2d(0.5, 0);
