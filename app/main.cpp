@@ -9,6 +9,7 @@
 
 #include "run_driver.h"
 #include "scene_loader.h"
+#include "thread_policy.h"
 
 #if __has_include(<omp.h>)
 #include <omp.h>
@@ -38,6 +39,7 @@ int render(const std::string& run_dir, const std::string& field, const std::stri
 }  // namespace
 
 int main(int argc, char** argv) {
+  slosh::app::wait_passively(argv);  // before anything else: it may restart the program
   CLI::App app{"slosh: 2D MPS-FSI sloshing simulator (Yang et al. 2018) for a rolling tank with an "
                "elastic baffle, with a headless renderer."};
   app.require_subcommand(1);
@@ -64,7 +66,10 @@ int main(int argc, char** argv) {
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   run->add_flag("--no-render", no_render, "skip frames and video (snapshots are still written)");
-  run->add_option("--threads,-j", threads, "OpenMP threads (default: all cores)")
+  run->add_option("--threads,-j", threads,
+                  "OpenMP threads (default: OMP_NUM_THREADS if set, else the cores the 1-min load "
+                  "average leaves free, at least 1); the threads wait passively at barriers "
+                  "(OMP_WAIT_POLICY=passive) unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set")
       ->check(CLI::Range(1, 1024))
       ->type_name("N");
   run->add_option("--checkpoint-every", checkpoint_min,
@@ -126,6 +131,7 @@ int main(int argc, char** argv) {
   }
 
 #ifdef SLOSH_HAVE_OMP
+  if (threads == 0) threads = slosh::app::default_threads();
   if (threads > 0) omp_set_num_threads(threads);
 #endif
 
