@@ -10,6 +10,22 @@ if(SLOSH_WITH_RENDER)
 endif()
 target_compile_definitions(slosh_app_lib PUBLIC SLOSH_VERSION="${PROJECT_VERSION}")
 
+# the commit at configure time, "-dirty" when tracked files differ from it (reconfigure to refresh)
+execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE SLOSH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET
+                RESULT_VARIABLE git_rc)
+if(NOT git_rc EQUAL 0 OR NOT SLOSH_GIT_COMMIT)
+  set(SLOSH_GIT_COMMIT unknown)
+else()
+  execute_process(COMMAND git status --porcelain --untracked-files=no
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE git_changes ERROR_QUIET)
+  if(git_changes)
+    string(APPEND SLOSH_GIT_COMMIT "-dirty")
+  endif()
+endif()
+set_source_files_properties(build_info.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SLOSH_GIT_COMMIT=\"${SLOSH_GIT_COMMIT}\";SLOSH_COMPILER=\"${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}\";SLOSH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
+
 add_executable(slosh main.cpp)
 target_link_libraries(slosh PRIVATE slosh_app_lib slosh_warnings)
 set_target_properties(slosh PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "batch_cli.h"
 #include "run_driver.h"
 #include "scene_loader.h"
 #include "thread_policy.h"
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
 
   CLI::App* schema = app.add_subcommand("schema", "print every scene key as a Markdown table");
   schema->group("");  // a maintenance tool for scenes/README.md, kept out of the help
+  const slosh::app::BatchCommands batch(app);  // slosh compare, slosh sweep
 
   try {
     app.parse(argc, argv);
@@ -108,6 +110,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : slosh::app::kExitBadInput;
   }
 
+  if (batch.selected()) return batch.run(argc, argv);
   if (*schema) {
     std::cout << slosh::app::schema_markdown();
     return 0;

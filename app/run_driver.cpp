@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "build_info.h"
 #include "checkpoint.h"
 #include "simulation.h"
 #include "snapshot.h"
@@ -159,6 +160,7 @@ struct RunRecord {
   json to_json() const {
     json j;
     j["version"] = SLOSH_VERSION;
+    j["build"] = build_info();  // commit, compiler, build type
     j["scene_file"] = scene_file;
     j["scene"] = scene;
     j["status"] = status;

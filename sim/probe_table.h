@@ -1,10 +1,10 @@
-// probes.csv read back for plotting: named columns of doubles, NaN where a cell is empty.
+// probes.csv read back (plots, summary figures): named columns of doubles, NaN where a cell is empty.
 #pragma once
 
 #include <string>
 #include <vector>
 
-namespace slosh::render {
+namespace slosh {
 
 struct ProbeTable {
   std::vector<std::string> names;           // header, first is "t"
@@ -20,4 +20,4 @@ struct ProbeTable {
 // Throws std::runtime_error naming the file when it cannot be read or has no header.
 ProbeTable read_probe_csv(const std::string& path);
 
-}  // namespace slosh::render
+}  // namespace slosh

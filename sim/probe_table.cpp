@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace slosh::render {
+namespace slosh {
 namespace {
 
 std::vector<std::string> split(const std::string& line) {
@@ -64,4 +64,4 @@ ProbeTable read_probe_csv(const std::string& path) {
   return table;
 }
 
-}  // namespace slosh::render
+}  // namespace slosh

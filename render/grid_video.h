@@ -1,0 +1,38 @@
+// The comparison video of several runs: one panel per run directory, drawn from its snapshots,
+// laid out in a grid, on one clock (each panel shows its latest snapshot at or before the frame's
+// time) and with one colour scale (the settings are shared; only each panel's title differs).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "frame_renderer.h"
+
+namespace slosh::render {
+
+struct GridPanel {
+  std::string run_dir;  // holds snapshots/particles.pvd and (optionally) probes.csv
+  std::string title;    // drawn as the panel's scene name
+};
+
+struct GridVideoOptions {
+  int panel_width = 640, panel_height = 360;  // pixels per panel
+  bool video = true;                          // false: frames only
+  std::string ffmpeg = "ffmpeg";
+};
+
+struct GridVideoResult {
+  int code = 0;         // 0 ok, 2 bad input (a run without snapshots), 4 ffmpeg missing or failed
+  std::string message;  // the error
+  int frames = 0, width = 0, height = 0, columns = 0, rows = 0;
+};
+
+// Columns and rows of the grid for n panels: as square as fits, wider than tall.
+void grid_shape(int n, int& columns, int& rows);
+
+// Writes out_dir/frames/frame_%06d.png and out_dir/video.mp4. settings gives the field, view and
+// ranges of every panel (width, height and scene_name are set per panel).
+GridVideoResult render_grid_video(const std::vector<GridPanel>& panels, const RenderSettings& settings,
+                                  const std::string& out_dir, const GridVideoOptions& options = {});
+
+}  // namespace slosh::render
