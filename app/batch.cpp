@@ -65,7 +65,11 @@ void collect_differences(const std::vector<const json*>& docs, const std::string
     }
     return;
   }
-  if (all_equal_lists && !first->empty()) {
+  // lists of objects item by item; a list of numbers (a point, a range) is one value
+  bool structured = false;
+  if (all_equal_lists)
+    for (const json& item : *first) structured = structured || item.is_structured();
+  if (all_equal_lists && structured) {
     for (std::size_t i = 0; i < first->size(); ++i) {
       std::vector<const json*> sub;
       for (const json* d : docs) sub.push_back(&(*d)[i]);

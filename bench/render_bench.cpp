@@ -71,8 +71,8 @@ slosh::Snapshot synthetic_state(double l0) {
   return snap;
 }
 
-slosh::render::ProbeTable synthetic_probes() {
-  slosh::render::ProbeTable t;
+slosh::ProbeTable synthetic_probes() {
+  slosh::ProbeTable t;
   t.names = {"t", "roll_deg", "tip_dx", "wave_right"};
   t.columns.resize(4);
   for (int i = 0; i <= 500; ++i) {
@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
   const std::string command = slosh::bench::command_line("slosh_render_bench", argc, argv);
 
   slosh::Snapshot snap = synthetic_state(0.002);
-  const slosh::render::ProbeTable probes = synthetic_probes();
+  const slosh::ProbeTable probes = synthetic_probes();
   long drawn = 0;
   for (Eigen::Index i = 0; i < snap.state.size(); ++i) drawn += snap.state.kind[static_cast<std::size_t>(i)] != Kind::Dummy;
 
