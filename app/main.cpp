@@ -141,6 +141,8 @@ int main(int argc, char** argv) {
   slosh::app::RunOptions options;
   options.out_dir = out_dir;
   options.threads = threads;
+  options.command_line.assign(argv, argv + argc);
+  options.sets = sets;
   options.progress_tty = isatty(STDERR_FILENO) != 0;
   options.checkpoint_every_s = 60 * checkpoint_min;
   options.resume = resume;

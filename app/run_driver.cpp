@@ -14,8 +14,11 @@
 
 #include "build_info.h"
 #include "checkpoint.h"
+#include "html_page.h"
+#include "run_info.h"
 #include "simulation.h"
 #include "snapshot.h"
+#include "summary.h"
 
 #ifndef SLOSH_VERSION
 #define SLOSH_VERSION "unknown"
@@ -156,6 +159,9 @@ struct RunRecord {
   long wall_crossings = 0;  // fluid particles put back inside the walls: should stay 0
   std::vector<std::string> warnings;
   std::string render = "pending";
+  json invocation;          // run_info.h
+  json summary = nullptr;   // summary.h, once the run ended
+  double render_wall_s = 0;
 
   json to_json() const {
     json j;
@@ -173,7 +179,10 @@ struct RunRecord {
                      {"explicit_forces", stages.explicit_forces},
                      {"pressure", stages.pressure},
                      {"solid", stages.solid},
-                     {"correction", stages.correction}}}};
+                     {"correction", stages.correction}}},
+                   {"render_s", render_wall_s}};
+    j["invocation"] = invocation;
+    j["summary"] = summary;
     // wall counts the dummy particles behind the walls too; dummy says how many of them
     j["particles"] = {{"fluid", counts.fluid},
                       {"solid", counts.solid},
@@ -280,6 +289,7 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   rec.scene = scene.resolved;
   rec.scene_file = scene.file;
   rec.threads = options.threads;
+  rec.invocation = run_invocation(options.command_line, options.sets, options.threads);
   rec.counts = sim->counts();
   rec.n0 = sim->n0();
   rec.lambda = sim->lambda();
@@ -350,6 +360,7 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     } else {
       probes.open(dir / "probes.csv", std::ios::trunc);
       probes << probes_header(desc.dam_break_front) << '\n';
+      write_atomic(dir / "probes.json", probe_columns_doc(desc.dam_break_front).dump(2) + "\n");
       emit();
     }
     if (!probes) throw std::runtime_error("cannot write " + (dir / "probes.csv").string());
@@ -392,11 +403,19 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     } catch (const std::exception& e2) {
       log << "slosh: " << e2.what() << '\n';
     }
+    write_run_page(dir.string());
     return kExitSimulationFailed;
   }
   progress.finish(sim->time(), sim->steps());
   sync();
   rec.status = "ok";
+  try {
+    RunSummary summary = summarize_run(dir.string());
+    summary.wall_s = rec.wall_s;  // run.json on disk has not got it yet
+    rec.summary = to_json(summary);
+  } catch (const std::exception& e) {
+    log << "slosh: warning: no summary figures: " << e.what() << '\n';
+  }
   try {
     save_record();
   } catch (const std::exception& e) {
@@ -406,14 +425,18 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   log << "slosh: " << desc.name << ": " << rec.steps << " steps, " << number(rec.simulated_s)
       << " s simulated in " << duration(rec.wall_s) << "; wrote " << dir << '\n';
 
+  write_run_page(dir.string());
   if (!options.render) return kExitOk;
+  const auto render_start = Clock::now();
   const int rc = options.render(dir.string());
+  rec.render_wall_s = std::chrono::duration<double>(Clock::now() - render_start).count();
   rec.render = rc == 0 ? "ok" : "failed (status " + std::to_string(rc) + ")";
   try {
     save_record();
   } catch (const std::exception& e) {
     log << "slosh: " << e.what() << '\n';
   }
+  write_run_page(dir.string());
   return rc;
 }
 

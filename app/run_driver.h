@@ -6,6 +6,7 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "probes.h"
 #include "scene_loader.h"
@@ -21,6 +22,7 @@ struct RunOptions {
   // frames or video (--no-render, or a build without the renderer).
   std::function<int(const std::string& run_dir)> render;
   int threads = 0;         // recorded in run.json; 0 = the OpenMP default (all cores)
+  std::vector<std::string> command_line, sets;  // recorded in run.json ("invocation")
   bool progress_tty = false;  // true: a redrawn progress bar; false: plain lines every ~10 %
   // Wall seconds between checkpoints (DIR/checkpoint.bin, checkpoint.h; the end state is saved
   // too, a failed run removes it); 0: none. resume: continue the run in DIR from its checkpoint

@@ -1,5 +1,6 @@
 #include "simulation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -380,6 +381,12 @@ Probes Simulation::probes() const {
   }
   for (const auto& c : im.solids) p.broken_bonds += c.solid().broken_bonds();
   p.roll_deg = roll_deg();
+  if (im.steps == 0) {
+    // before the first pressure solve the particles carry no pressure: the sensor reads the
+    // still fluid's hydrostatic rho g (h - y), h the top of the fluid at the right wall
+    const double surface = p.wave_right + im.layout.still_level;
+    p.p_right = im.sc.density * im.sc.gravity * std::max(0.0, surface - im.sc.pressure_sensor_y);
+  }
   return p;
 }
 

@@ -121,6 +121,36 @@ TEST_F(CompareSweep, CompareWritesEveryFileAndReusesFinishedRuns) {
                         "plots/wave.png", "shallow/run.json", "deep/probes.csv"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f << "\n" << r.output;
   EXPECT_FALSE(fs::exists(out / "plots" / "tip.png")) << "no baffle: no tip plot";
+  for (const char* f : {"index.html", "shallow/index.html", "shallow/probes.json"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+
+  // self-describing runs: run.json names the build, the command and its --set values, and holds
+  // the summary figures; probes.json documents every probes.csv column; the t = 0 row holds the
+  // hydrostatic pressure of the still fluid at the sensor
+  const json shallow = read_json(out / "shallow" / "run.json");
+  EXPECT_FALSE(shallow["build"]["commit"].get<std::string>().empty());
+  EXPECT_EQ(shallow["invocation"]["sets"], json({"time.end=0.1", "resolution.l0=0.008"}));
+  EXPECT_EQ(shallow["invocation"]["threads"], 1) << "--jobs 2 runs each with one thread";
+  EXPECT_TRUE(shallow["summary"]["p_right_peak"].is_number());
+  EXPECT_GT(shallow["summary"]["wall_s"].get<double>(), 0);
+  const json columns = read_json(out / "shallow" / "probes.json")["columns"];
+  std::ifstream csv(out / "shallow" / "probes.csv");
+  std::string header, first;
+  std::getline(csv, header);
+  std::getline(csv, first);
+  std::string names;
+  for (const json& c : columns) {
+    names += (names.empty() ? "" : ",") + c["name"].get<std::string>();
+    EXPECT_FALSE(c["unit"].get<std::string>().empty()) << c.dump();
+  }
+  EXPECT_EQ(names, header);
+  std::vector<std::string> cells;
+  std::stringstream row(first);
+  for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+  ASSERT_GE(cells.size(), 7u);
+  EXPECT_EQ(std::stod(cells[0]), 0.0);
+  // 917 kg/m^3 * 9.81 m/s^2 * (0.08 m - 0.015 m), the surface within one 8 mm spacing
+  EXPECT_NEAR(std::stod(cells[6]), 917 * 9.81 * (0.08 - 0.015), 917 * 9.81 * 0.008) << first;
 
   const json c = read_json(out / "compare.json");
   ASSERT_EQ(c["runs"].size(), 2u);
