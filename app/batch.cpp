@@ -9,6 +9,7 @@
 #include <set>
 
 #include "build_info.h"
+#include "html_page.h"
 #include "process_pool.h"
 #include "run_driver.h"
 
@@ -364,6 +365,7 @@ int gather_batch(std::vector<BatchRun>& runs, const BatchOptions& options, std::
   try {
     write_text(out / (options.kind + ".json"), summary.dump(2) + "\n");
     write_text(out / (options.kind + ".md"), markdown(runs, options, keys));
+    write_batch_page(out.string(), summary);
   } catch (const std::exception& e) {
     log << "slosh " << options.kind << ": " << e.what() << '\n';
     return kExitBadInput;

@@ -13,6 +13,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "html_page.h"
 #include "run_renderer.h"
 
 namespace slosh {
@@ -144,6 +145,7 @@ int render_run(const std::string& run_dir, const RenderRequest& req) {
     if (req.video) std::cerr << ", video " << (fs::path(run_dir) / "video.mp4").string();
     std::cerr << "\n";
   }
+  app::write_run_page(run_dir);  // now with the video and plots
   return 0;
 }
 

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages slosh builds and runs with (as root, or through sudo).
 # Skips apt entirely when every package is already installed, so it also runs unprivileged there.
+# Arguments: more packages to install (scripts/test.sh adds chromium for the browser test).
 set -euo pipefail
 
 PACKAGES=(build-essential cmake pkg-config libeigen3-dev libsuitesparse-dev libosmesa6-dev
           libglm-dev libstb-dev ffmpeg nlohmann-json3-dev libcli11-dev libgtest-dev
-          fonts-dejavu-core zlib1g-dev git)
+          fonts-dejavu-core zlib1g-dev git "$@")
 
 missing=()
 for p in "${PACKAGES[@]}"; do

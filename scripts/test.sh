@@ -5,7 +5,8 @@ set -euo pipefail
 
 cd "$(dirname "$0")/.."
 BUILD="${BUILD_DIR:-build}"   # build directory (override with BUILD_DIR=...)
-bash scripts/install-deps.sh
+# and the browser of the index.html test (tests/app/html_page_test.cpp skips without it)
+bash scripts/install-deps.sh chromium
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD" -j2
 # two tests at a time, one OpenMP thread each: more threads than cores make OpenMP spin-wait
