@@ -83,12 +83,7 @@ GridVideoResult render_grid_video(const std::vector<GridPanel>& panels, const Re
   result.height += result.height % 2;
 
   const fs::path frames = fs::path(out_dir) / "frames";
-  std::error_code ec;
-  fs::create_directories(frames, ec);
-  if (ec) return fail(2, "cannot create " + frames.string() + ": " + ec.message());
-  for (const auto& f : fs::directory_iterator(frames, ec))
-    if (f.path().filename().string().rfind("frame_", 0) == 0 && f.path().extension() == ".png")
-      fs::remove(f.path(), ec);
+  if (const std::string error = prepare_frames_dir(out_dir); !error.empty()) return fail(2, error);
 
   try {
     for (std::size_t i = 0; i < panels.size(); ++i) {

@@ -107,12 +107,7 @@ RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings 
         if (std::isfinite(r)) settings.max_roll_deg = std::max(settings.max_roll_deg, std::abs(r));
 
   const fs::path frames = dir / "frames";
-  fs::create_directories(frames, ec);
-  if (ec) return fail(2, "cannot create " + frames.string() + ": " + ec.message());
-  // stale frames of an earlier, longer render would end up in the video
-  for (const auto& f : fs::directory_iterator(frames, ec))
-    if (f.path().filename().string().rfind("frame_", 0) == 0 && f.path().extension() == ".png")
-      fs::remove(f.path(), ec);
+  if (const std::string error = prepare_frames_dir(run_dir); !error.empty()) return fail(2, error);
 
   try {
     FrameRenderer renderer(settings);

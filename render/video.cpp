@@ -88,4 +88,16 @@ VideoResult encode_video(const std::string& run_dir, int fps, const std::string&
   return result;
 }
 
+std::string prepare_frames_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  const fs::path frames = fs::path(dir) / "frames";
+  std::error_code ec;
+  fs::create_directories(frames, ec);
+  if (ec) return "cannot create " + frames.string() + ": " + ec.message();
+  for (const auto& f : fs::directory_iterator(frames, ec))
+    if (f.path().filename().string().rfind("frame_", 0) == 0 && f.path().extension() == ".png")
+      fs::remove(f.path(), ec);
+  return {};
+}
+
 }  // namespace slosh::render

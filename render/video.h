@@ -17,4 +17,8 @@ struct VideoResult {
 // '%' or "$(...)" in it are harmless. `ffmpeg` is the program looked up in PATH.
 VideoResult encode_video(const std::string& run_dir, int fps, const std::string& ffmpeg = "ffmpeg");
 
+// Creates dir/frames and removes the frame_*.png in it (stale frames of an earlier, longer render
+// would end up in the video). Returns an error message, empty on success.
+std::string prepare_frames_dir(const std::string& dir);
+
 }  // namespace slosh::render
