@@ -163,10 +163,10 @@ std::vector<std::string> differing_keys(const std::vector<json>& scenes) {
 std::string short_value(const json& v) {
   if (v.is_string()) return v.get<std::string>();
   const std::string d = v.dump();
-  if (d.size() <= 24) return d;
+  if (d.size() <= 40) return d;
   if (v.is_array()) return std::to_string(v.size()) + (v.size() == 1 ? " item" : " items");
   if (v.is_object()) return "{...}";
-  return d.substr(0, 24);
+  return d.substr(0, 40);
 }
 
 json value_at(const json& doc, const std::string& dotted) {
@@ -198,8 +198,10 @@ int execute_batch(std::vector<BatchRun>& runs, const BatchOptions& options, std:
     const fs::path dir = fs::path(options.out_dir) / r.name;
     r.reused = finished_run_matches(dir.string(), r.scene.resolved);
     const json old = read_json(dir / "run.json");
-    const bool rendered = old.is_object() && old.contains("outputs") &&
-                          old["outputs"].value("render", "") == "ok";
+    // rendered by the run itself, or since by `slosh render` (which leaves run.json as it is)
+    const bool rendered = (old.is_object() && old.contains("outputs") &&
+                           old["outputs"].value("render", "") == "ok") ||
+                          fs::is_regular_file(dir / "video.mp4");
     if (r.reused && (rendered || !options.render)) {
       r.exit_status = 0;
       log << "slosh " << options.kind << ": " << r.name << ": reusing the finished run in " << dir.string() << '\n';

@@ -210,6 +210,18 @@ TEST_F(CompareSweep, CompareWritesEveryFileAndReusesFinishedRuns) {
   again = read_json(out / "compare.json");
   EXPECT_FALSE(again["runs"][0]["reused"].get<bool>());
   EXPECT_FALSE(again["runs"][1]["reused"].get<bool>());
+
+  // finished without frames: asked for them, the runs are rendered, not rerun; then reused as they are
+  const std::string same = " --set time.end=0.06 --set resolution.l0=0.008 --no-video";
+  r = slosh("compare shallow.json deep.json --out cmp" + same);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("shallow: rendering the finished run"), std::string::npos) << r.output;
+  EXPECT_TRUE(read_json(out / "compare.json")["runs"][0]["reused"].get<bool>());
+  EXPECT_TRUE(fs::is_regular_file(out / "shallow" / "video.mp4"));
+  r = slosh("compare shallow.json deep.json --out cmp" + same);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("shallow: reusing the finished run"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("rendering the finished run"), std::string::npos) << r.output;
 }
 
 TEST_F(CompareSweep, CompareRejectsBadInputBeforeRunning) {
