@@ -209,7 +209,7 @@ int sweep_command(const SweepArgs& args, const std::vector<std::string>& command
       for (const std::string& o : order) ordered.push_back(lines[o]);
       const std::string rel = "plots/sweep_" + key + ".png";
       render::write_line_plot((fs::path(options.out_dir) / rel).string(),
-                              "slosh sweep: " + heading + " against " + x_axis.key, unit,
+                              "slosh sweep: " + heading + " against " + x_axis.key, heading, unit,
                               x_axis.key + (numeric ? "" : " (index of the value)"), ordered);
       files.push_back(rel);
     }

@@ -78,12 +78,13 @@ std::vector<std::string> write_overlay_plots(const std::vector<LabeledProbes>& r
   return written;
 }
 
-void write_line_plot(const std::string& path, const std::string& heading, const std::string& unit,
+void write_line_plot(const std::string& path, const std::string& heading, const std::string& title,
+                     const std::string& unit,
                      const std::string& x_label, const std::vector<PlotLine>& lines, int width,
                      int height, const std::string& font_path) {
   Canvas canvas(width, height, font_path);
   Chart c;
-  c.title = heading;
+  c.title = title;
   c.y_label = unit;
   c.x_label = x_label;
   std::vector<const std::vector<double>*> xs;

@@ -31,8 +31,10 @@ struct PlotLine {
   std::vector<double> x, y;  // NaN breaks the line
 };
 
-// One chart: lines[i] in run_color(i), title "heading (unit)", x_label under the axis.
-void write_line_plot(const std::string& path, const std::string& heading, const std::string& unit,
+// One chart: heading on top, lines[i] in run_color(i), "title (unit)" over the axes, x_label
+// under them.
+void write_line_plot(const std::string& path, const std::string& heading, const std::string& title,
+                     const std::string& unit,
                      const std::string& x_label, const std::vector<PlotLine>& lines, int width = 1200,
                      int height = 600, const std::string& font_path = kDefaultFontPath);
 
