@@ -3,7 +3,11 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <csignal>
+#include <exception>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -37,9 +41,16 @@ int render(const std::string& run_dir, const std::string& field, const std::stri
 }
 #endif
 
-}  // namespace
+// The command line's words: a first word that is not an option must name a subcommand.
+bool unknown_command(int argc, char** argv, const CLI::App& app, std::string& word) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  word = argv[1];
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    if (sub->check_name(word)) return false;
+  return true;
+}
 
-int main(int argc, char** argv) {
+int slosh_main(int argc, char** argv) {
   slosh::app::wait_passively(argv);  // before anything else: it may restart the program
   CLI::App app{"slosh: 2D MPS-FSI sloshing simulator (Yang et al. 2018) for a rolling tank with an "
                "elastic baffle, with a headless renderer."};
@@ -103,8 +114,20 @@ int main(int argc, char** argv) {
   schema->group("");  // a maintenance tool for scenes/README.md, kept out of the help
   const slosh::app::BatchCommands batch(app);  // slosh compare, slosh sweep
 
+  std::string word;
+  if (unknown_command(argc, argv, app, word)) {
+    std::string known;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App* c) { return !c->get_group().empty(); }))
+      known += sub->get_name() + ", ";
+    std::cerr << "slosh: unknown command \"" << word << "\" (expected one of " << known
+              << "or --help)\n";
+    return slosh::app::kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
+    if (!std::isfinite(checkpoint_min))
+      throw CLI::ValidationError("--checkpoint-every", "expected a finite number of minutes, got " +
+                                                           std::to_string(checkpoint_min));
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : slosh::app::kExitBadInput;
@@ -154,4 +177,31 @@ int main(int argc, char** argv) {
 #endif
   }
   return slosh::app::run_scene(scene, options, std::cerr);
+}
+
+}  // namespace
+
+// Every exception ends here with a message and an exit status, never in std::terminate: bad
+// input (a scene, a JSON value) is status 2, anything else the run could not survive status 3.
+int main(int argc, char** argv) {
+  // a file size limit (ulimit -f) makes writes fail with EFBIG, reported, instead of killing slosh
+  std::signal(SIGXFSZ, SIG_IGN);
+  try {
+    return slosh_main(argc, argv);
+  } catch (const slosh::app::SceneError& e) {
+    std::cerr << "slosh: " << e.what() << '\n';
+    return slosh::app::kExitBadInput;
+  } catch (const nlohmann::json::exception& e) {
+    std::cerr << "slosh: invalid input: " << e.what() << '\n';
+    return slosh::app::kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "slosh: out of memory (a finer resolution.l0 than the machine holds?)\n";
+    return slosh::app::kExitSimulationFailed;
+  } catch (const std::exception& e) {
+    std::cerr << "slosh: " << e.what() << '\n';
+    return slosh::app::kExitSimulationFailed;
+  } catch (...) {
+    std::cerr << "slosh: stopped by an unknown error\n";
+    return slosh::app::kExitSimulationFailed;
+  }
 }

@@ -40,8 +40,11 @@ int positive_int(const json& v, const std::string& key) {
 
 render::Range range(const json& v, const std::string& key) {
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() ||
+      !std::isfinite(v[0].get<double>()) || !std::isfinite(v[1].get<double>()) ||
+      !(v[1].get<double>() - v[0].get<double>() >=
+        1e-6 * std::max(std::abs(v[0].get<double>()), std::abs(v[1].get<double>()))) ||
       !(v[1].get<double>() > v[0].get<double>()))
-    throw std::invalid_argument(key + " must be [lo, hi] with hi > lo");
+    throw std::invalid_argument(key + " must be [lo, hi] with hi > lo by a millionth of them");
   return {v[0].get<double>(), v[1].get<double>()};
 }
 

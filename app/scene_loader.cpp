@@ -1,7 +1,10 @@
 #include "scene_loader.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -26,8 +29,17 @@ std::string fmt_number(double v) {
   return buf;
 }
 
+bool valid_utf8(const std::string& s) {
+  try {
+    (void)json(s).dump();
+    return true;
+  } catch (const json::type_error&) {
+    return false;
+  }
+}
+
 std::string shorten(const json& v) {
-  std::string s = v.dump();
+  std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);
   if (s.size() > 80) s = s.substr(0, 77) + "...";
   return s;
 }
@@ -84,7 +96,14 @@ std::vector<KeySpec> make_schema() {
   add("name", KeyType::String, nullptr, "",
       "scene name: the default run directory is out/<name>; not inherited through extends");
   add("description", KeyType::String, "", "", "free text: what the scene shows");
-  add("gravity", KeyType::Number, d.gravity, "m/s^2", "gravitational acceleration").lo = ge(0);
+  {
+    // without gravity nothing holds the free surface or fixes the hydrostatic pressure the
+    // solver starts from
+    KeySpec& k = add("gravity", KeyType::Number, d.gravity, "m/s^2",
+                     "gravitational acceleration (a free surface needs some)");
+    k.lo = gt(0);
+    k.hi = le(1000);
+  }
 
   add("resolution", KeyType::Section, json::object(), "", "particle resolution");
   add("resolution.l0", KeyType::Number, d.l0, "m", "fluid particle spacing").lo = gt(0);
@@ -149,8 +168,16 @@ std::vector<KeySpec> make_schema() {
   add("tank.motion.period", KeyType::Number, d.roll_period, "s", "roll period T").lo = gt(0);
 
   add("fluid", KeyType::Section, json::object(), "", "the liquid");
-  required("fluid.density", KeyType::Number, "kg/m^3", "density").lo = gt(0);
-  required("fluid.viscosity", KeyType::Number, "m^2/s", "kinematic viscosity").lo = ge(0);
+  {
+    KeySpec& k = required("fluid.density", KeyType::Number, "kg/m^3", "density of a liquid");
+    k.lo = ge(100);
+    k.hi = le(25000);
+  }
+  {
+    KeySpec& k = required("fluid.viscosity", KeyType::Number, "m^2/s", "kinematic viscosity");
+    k.lo = ge(0);
+    k.hi = le(1);
+  }
   rect("fluid.blocks", "fluid");
   add("fluid.surface_wave", KeyType::Section, nullptr, "",
       "initial free surface y_top + amplitude cos(mode pi x / width), for free-decay tests; "
@@ -159,8 +186,12 @@ std::vector<KeySpec> make_schema() {
   required("fluid.surface_wave.amplitude", KeyType::Number, "m",
            "wave amplitude at the walls (smaller than the fill depth)");
   add("fluid.surface_wave.mode", KeyType::Integer, d.surface_wave_mode, "",
-      "sloshing mode number n (half wavelengths across the tank)")
-      .lo = ge(1);
+      "sloshing mode number n (half wavelengths across the tank)");
+  {
+    KeySpec& k = s.back();
+    k.lo = ge(1);
+    k.hi = le(1000);
+  }
 
   rect("walls", "extra fixed wall particles");
 
@@ -168,9 +199,17 @@ std::vector<KeySpec> make_schema() {
   add("solids[]", KeyType::Section, json::object(), "", "one elastic rectangle");
   required("solids[].min", KeyType::Point, "m", "lower-left corner [x, y]");
   required("solids[].max", KeyType::Point, "m", "upper-right corner [x, y]");
-  add("solids[].density", KeyType::Number, sd.density, "kg/m^3", "density").lo = gt(0);
-  add("solids[].youngs_modulus", KeyType::Number, sd.youngs_modulus, "Pa", "Young's modulus E").lo =
-      gt(0);
+  {
+    KeySpec& k = add("solids[].density", KeyType::Number, sd.density, "kg/m^3", "density");
+    k.lo = ge(10);
+    k.hi = le(25000);
+  }
+  {
+    KeySpec& k =
+        add("solids[].youngs_modulus", KeyType::Number, sd.youngs_modulus, "Pa", "Young's modulus E");
+    k.lo = gt(0);
+    k.hi = le(1e12);
+  }
   {
     KeySpec& k =
         add("solids[].poisson_ratio", KeyType::Number, sd.poisson_ratio, "", "Poisson ratio nu");
@@ -242,8 +281,13 @@ std::vector<KeySpec> make_schema() {
       "Cholesky)")
       .choices = {"cholmod", "cg"};
   add("pressure.cg_tolerance", KeyType::Number, d.cg_tolerance, "",
-      "cg: relative residual tolerance")
-      .lo = gt(0);
+      "cg: relative residual tolerance (looser than 1e-2 is no pressure solve; tighter than 1e-14 "
+      "is below round-off)");
+  {
+    KeySpec& k = s.back();
+    k.lo = ge(1e-14);
+    k.hi = lt(1e-2);
+  }
 
   add("collision", KeyType::Section, json::object(), "", "collision correction (Eqs. 28-31)");
   {
@@ -385,8 +429,67 @@ void merge_into(json& base, const json& over) {
   }
 }
 
-json load_layer(const fs::path& file, std::vector<fs::path>& stack, Origins& origins) {
+// Rejects what would make the parser or the loader's recursion run away: nesting deeper than a
+// scene needs, and a key given twice in one object (JSON keeps the last silently).
+class ParseGuard {
+ public:
+  explicit ParseGuard(std::string name) : name_(std::move(name)) {}
+
+  bool operator()(int depth, json::parse_event_t event, json& parsed) {
+    if (depth > kMaxSceneDepth)
+      throw SceneError(name_, path(), "nested deeper than " + std::to_string(kMaxSceneDepth) +
+                                          " levels (a scene needs a handful)");
+    switch (event) {
+      case json::parse_event_t::object_start:
+        frames_.push_back({true, {}, {}, 0});
+        break;
+      case json::parse_event_t::array_start:
+        frames_.push_back({false, {}, {}, 0});
+        break;
+      case json::parse_event_t::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second)
+          throw SceneError(name_, path(), "given twice in the same object (each key once)");
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!frames_.empty()) frames_.pop_back();
+        next_item();
+        break;
+      case json::parse_event_t::value:
+        next_item();
+        break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+    std::size_t index;
+  };
+  void next_item() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) p = join(p, f.object ? f.key : std::to_string(f.index));
+    return p;
+  }
+  std::string name_;
+  std::vector<Frame> frames_;
+};
+
+json load_layer(const fs::path& file, std::vector<fs::path>& stack, Origins& origins,
+                const std::string& referrer) {
   const std::string name = file.string();
+  if (!valid_utf8(name))
+    throw SceneError(referrer.empty() ? "(scene file)" : referrer, referrer.empty() ? "" : "extends",
+                     "the file name is not valid UTF-8 (it goes into run.json): rename the file");
   std::error_code ec;
   const fs::path canon = fs::weakly_canonical(file, ec);
   for (const fs::path& p : stack) {
@@ -396,17 +499,27 @@ json load_layer(const fs::path& file, std::vector<fs::path>& stack, Origins& ori
       throw SceneError(name, "extends", "cycle of extends: " + chain + file.filename().string());
     }
   }
+  if (stack.size() >= kMaxExtendsChain)
+    throw SceneError(referrer, "extends",
+                     "a chain of more than " + std::to_string(kMaxExtendsChain) +
+                         " scenes extending each other (expected a few)");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw SceneError(name, "", "cannot read the scene file");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  json doc;
-  try {
-    doc = json::parse(buf.str(), nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
-    throw SceneError(name, "", std::string("invalid JSON: ") + e.what());
+  if (!in) {
+    if (!referrer.empty())
+      throw SceneError(referrer, "extends",
+                       "cannot read the base scene " + name + " (" + std::strerror(errno) + ")");
+    throw SceneError(name, "", std::string("cannot read the scene file (") + std::strerror(errno) +
+                                   ")");
   }
-  if (!doc.is_object()) throw SceneError(name, "", "expected a JSON object at the top level");
+  // read at most one byte past the limit: /dev/zero or a huge file is refused, not slurped
+  std::string text(kMaxSceneBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw SceneError(name, "", "cannot read the scene file (a directory?)");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxSceneBytes)
+    throw SceneError(name, "", "larger than " + std::to_string(kMaxSceneBytes / 1024) +
+                                   " KiB: not a scene file (scenes are a few KiB)");
+  json doc = parse_scene_text(text, name);
 
   json result = json::object();
   if (doc.contains("extends") && !doc["extends"].is_null()) {
@@ -416,7 +529,7 @@ json load_layer(const fs::path& file, std::vector<fs::path>& stack, Origins& ori
     const fs::path base_file =
         (file.parent_path() / doc["extends"].get<std::string>()).lexically_normal();
     stack.push_back(canon);
-    result = load_layer(base_file, stack, origins);
+    result = load_layer(base_file, stack, origins, name);
     stack.pop_back();
     result.erase("name");  // a scene's name is its own
     origins.erase("name");
@@ -489,6 +602,9 @@ class Resolver {
       }
       case KeyType::List: {
         if (!v.is_array()) wrong();
+        if (v.size() > kMaxListItems)
+          fail(path, "expected at most " + std::to_string(kMaxListItems) + " items, got " +
+                         std::to_string(v.size()));
         const KeySpec* item = find_spec(spec.key + "[]");
         json out = json::array();
         for (std::size_t i = 0; i < v.size(); ++i)
@@ -503,7 +619,10 @@ class Resolver {
       case KeyType::Integer: {
         if (!v.is_number()) wrong();
         const double x = v.get<double>();
-        if (!std::isfinite(x) || std::floor(x) != x || !in_bounds(spec, x)) wrong();
+        // beyond 2^53 a double holds no exact integer, and a long may not hold it at all
+        if (!std::isfinite(x) || std::floor(x) != x || std::abs(x) > 9007199254740992.0 ||
+            !in_bounds(spec, x))
+          wrong();
         const long n = static_cast<long>(x);
         if (spec.even && n % 2 != 0) wrong();
         return n;
@@ -525,7 +644,13 @@ class Resolver {
         if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() ||
             !std::isfinite(v[0].get<double>()) || !std::isfinite(v[1].get<double>()))
           wrong();
-        if (spec.type == KeyType::Range && !(v[0].get<double>() < v[1].get<double>())) wrong();
+        if (spec.type == KeyType::Range) {
+          const double lo = v[0].get<double>(), hi = v[1].get<double>();
+          // a width below a millionth of the values cannot be divided into ticks or colours
+          if (!(lo < hi) || !(hi - lo >= 1e-6 * std::max(std::abs(lo), std::abs(hi))))
+            fail(path, "expected " + spec.expected() +
+                           ", wider than a millionth of its values, got " + shorten(v));
+        }
         return json::array({v[0].get<double>(), v[1].get<double>()});
       }
     }
@@ -590,10 +715,98 @@ void check_geometry(const json& r, const Resolver& res) {
                    shorten(wave["amplitude"]));
   }
 
+  // bodies: a solid inside a wall or another solid holds no particles of its own
+  auto overlap = [&](const json& a, const json& b) {
+    auto span = [&](int d) {
+      return std::min(a["max"][d].get<double>(), b["max"][d].get<double>()) -
+             std::max(a["min"][d].get<double>(), b["min"][d].get<double>());
+    };
+    return span(0) > tol && span(1) > tol;
+  };
+  const json& solids = r["solids"];
+  const json& walls = r["walls"];
+  for (std::size_t i = 0; i < solids.size(); ++i) {
+    const std::string item = join("solids", std::to_string(i));
+    for (std::size_t k = 0; k < i; ++k)
+      if (overlap(solids[i], solids[k]))
+        res.fail(item, "expected a solid apart from the others, got one overlapping solids." +
+                           std::to_string(k));
+    for (std::size_t k = 0; k < walls.size(); ++k)
+      if (overlap(solids[i], walls[k]))
+        res.fail(item, "expected a solid outside the walls, got one overlapping walls." +
+                           std::to_string(k));
+    // a clamped side lies on a tank face or on the face of a wall rectangle it touches
+    const json& s = solids[i];
+    const double x0 = s["min"][0], y0 = s["min"][1], x1 = s["max"][0], y1 = s["max"][1];
+    for (std::size_t c = 0; c < s["clamp"].size(); ++c) {
+      const std::string side = s["clamp"][c];
+      const bool vertical = side == "left" || side == "right";  // the side's line is x = const
+      const double at = side == "bottom" ? y0 : side == "top" ? y1 : side == "left" ? x0 : x1;
+      const double tank_face = side == "bottom" || side == "left" ? 0 : side == "top" ? h : w;
+      bool held = std::abs(at - tank_face) <= tol;
+      for (const json& wall : walls) {
+        const int d = vertical ? 0 : 1;
+        // the wall's face that meets this side: its max for bottom/left, its min for top/right
+        const double face = side == "bottom" || side == "left" ? wall["max"][d].get<double>()
+                                                               : wall["min"][d].get<double>();
+        const int e = 1 - d;  // along the side: the two must share a stretch
+        const double lo = std::max(wall["min"][e].get<double>(), s["min"][e].get<double>());
+        const double hi = std::min(wall["max"][e].get<double>(), s["max"][e].get<double>());
+        held = held || (std::abs(at - face) <= tol && hi - lo > tol);
+      }
+      if (!held)
+        res.fail(join(join(item, "clamp"), std::to_string(c)),
+                 "expected a side on a tank face or on a wall, got \"" + side + "\" at " +
+                     (vertical ? "x = " : "y = ") + fmt_number(at) +
+                     " m, which touches neither");
+    }
+  }
+
   const std::string name = r["name"];
   if (name.empty() || name == "." || name == ".." || name.find_first_of("/\\") != std::string::npos)
     res.fail("name", "expected a non-empty name without '/' (it names the run directory), got " +
                          shorten(r["name"]));
+}
+
+// A run must be able to finish: its steps (fixed, or at least time.end / dt_max) are bounded,
+// and so are the outputs it writes.
+void check_duration(const json& r, const Resolver& res, std::vector<std::string>* warnings) {
+  const json& t = r["time"];
+  const double end = t["end"];
+  char buf[64];
+  if (!t["fixed_dt"].is_null()) {
+    const double steps = end / t["fixed_dt"].get<double>();
+    std::snprintf(buf, sizeof buf, "%.3g", steps);
+    if (!(steps <= kMaxSteps))
+      res.fail("time.fixed_dt", "expected at most " + fmt_number(kMaxSteps) +
+                                    " steps to time.end, got " + buf + " steps");
+    if (steps > kWarnSteps && warnings)
+      warnings->push_back("key \"time.fixed_dt\": " + std::string(buf) +
+                          " steps to time.end: a long run");
+  } else {
+    const double at_least = end / t["dt_max"].get<double>();
+    std::snprintf(buf, sizeof buf, "%.3g", at_least);
+    if (!(at_least <= kMaxSteps))
+      res.fail("time.dt_max", "expected at most " + fmt_number(kMaxSteps) +
+                                  " steps to time.end, got at least " + buf + " steps");
+    // the Courant bound with the speed of a wave as deep as the tank, sqrt(g H)
+    const double l0 = r["resolution"]["l0"], g = r["gravity"], H = r["tank"]["height"];
+    const double dt = std::min(t["dt_max"].get<double>(),
+                               t["courant"].get<double>() * l0 / std::sqrt(g * H));
+    const double estimate = end / dt;
+    std::snprintf(buf, sizeof buf, "%.3g", estimate);
+    if (estimate > kWarnSteps && warnings)
+      warnings->push_back("key \"time.end\": about " + std::string(buf) +
+                          " adaptive steps (Courant number, waves of speed sqrt(g H)): a long run");
+  }
+  for (const char* key : {"probe_interval", "snapshot_interval"}) {
+    const double n = end / r["output"][key].get<double>();
+    if (!(n <= 1e6)) {
+      std::snprintf(buf, sizeof buf, "%.3g", n);
+      res.fail(std::string("output.") + key,
+               "expected at most 1e6 outputs to time.end, got " + std::string(buf));
+    }
+  }
 }
 
 Rect to_rect(const json& j) {
@@ -670,9 +883,22 @@ std::string schema_key_of(const std::string& dotted_path) {
   return out;
 }
 
+json parse_scene_text(const std::string& text, const std::string& name) {
+  json doc;
+  try {
+    doc = json::parse(text, ParseGuard(name), /*allow_exceptions=*/true, /*ignore_comments=*/true);
+  } catch (const json::out_of_range& e) {
+    throw SceneError(name, "", std::string("a number out of the range of a double: ") + e.what());
+  } catch (const json::exception& e) {
+    throw SceneError(name, "", std::string("invalid JSON: ") + e.what());
+  }
+  if (!doc.is_object()) throw SceneError(name, "", "expected a JSON object at the top level");
+  return doc;
+}
+
 json read_scene_chain(const std::string& file, Origins& origins) {
   std::vector<fs::path> stack;
-  return load_layer(fs::path(file), stack, origins);
+  return load_layer(fs::path(file), stack, origins, "");
 }
 
 void apply_set(json& doc, const std::string& assignment, const std::string& file,
@@ -681,6 +907,8 @@ void apply_set(json& doc, const std::string& assignment, const std::string& file
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw SceneError(where, "", "expected KEY=VALUE, got \"" + assignment + "\"");
+  if (!valid_utf8(assignment))
+    throw SceneError(where, "", "expected KEY=VALUE in UTF-8, got bytes that are not UTF-8");
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   if (!known_key(schema_key_of(key)))
@@ -689,9 +917,11 @@ void apply_set(json& doc, const std::string& assignment, const std::string& file
                                       : "unknown key (scenes/README.md lists the keys)");
   json value;
   try {
-    value = json::parse(text);
+    value = json::parse(text, ParseGuard(where));
   } catch (const json::parse_error&) {
     value = text;  // not JSON: a plain string such as smagorinsky
+  } catch (const json::out_of_range&) {
+    throw SceneError(where, key, "expected a number within the range of a double, got " + text);
   }
 
   const std::vector<std::string> segs = split(key);
@@ -701,10 +931,11 @@ void apply_set(json& doc, const std::string& assignment, const std::string& file
     const std::string& seg = segs[i];
     const bool last = i + 1 == segs.size();
     if (is_index(seg)) {
-      const std::size_t idx = std::stoul(seg);
       if (cur->is_null()) *cur = json::array();
       if (!cur->is_array())
         throw SceneError(where, key, "\"" + path + "\" is not a list, it is " + shorten(*cur));
+      // more digits than any list holds would overflow stoul: out of range either way
+      const std::size_t idx = seg.size() > 9 ? cur->size() + 1 : std::stoul(seg);
       if (idx > cur->size() || (idx == cur->size() && !last))
         throw SceneError(where, key,
                          "index " + seg + " out of range (\"" + path + "\" has " +
@@ -723,7 +954,8 @@ void apply_set(json& doc, const std::string& assignment, const std::string& file
   record_origins(value, key, where, origins);
 }
 
-json resolve_scene(const json& doc_in, const std::string& file, const Origins& origins) {
+json resolve_scene(const json& doc_in, const std::string& file, const Origins& origins,
+                   std::vector<std::string>* warnings) {
   json doc = doc_in;
   if (!doc.contains("name")) doc["name"] = fs::path(file).stem().string();
   doc.erase("extends");
@@ -734,6 +966,7 @@ json resolve_scene(const json& doc_in, const std::string& file, const Origins& o
   json out = res.resolve(root, &doc, "");
   out.erase("extends");  // flattened
   check_geometry(out, res);
+  check_duration(out, res, warnings);
   return out;
 }
 
@@ -865,14 +1098,71 @@ std::string schema_markdown() {
   return out;
 }
 
+ResourceEstimate estimate_resources(const SceneDesc& d) {
+  ResourceEstimate e;
+  // the tank's lattice (cells of l0) with three wall layers all round; fluid and extra walls take
+  // lattice sites (at most all of them), each solid its own finer lattice on top
+  const double nx = std::round(d.tank_width / d.l0), ny = std::round(d.tank_height / d.l0);
+  e.lattice_sites = (nx + 6) * (ny + 6);
+  auto area = [](const Rect& r) { return (r.max.x() - r.min.x()) * (r.max.y() - r.min.y()); };
+  double inside = 0;
+  for (const Rect& b : d.fluid_blocks) inside += area(b) / (d.l0 * d.l0);
+  for (const Rect& w : d.walls) inside += area(w) / (d.l0 * d.l0);
+  e.particles = e.lattice_sites - nx * ny + std::min(inside, nx * ny);
+  for (const SolidDesc& s : d.solids) {
+    const double h = d.l0 * s.spacing_ratio;
+    e.particles += std::ceil((s.rect.max.x() - s.rect.min.x()) / h) *
+                   std::ceil((s.rect.max.y() - s.rect.min.y()) / h);
+  }
+  e.bytes = e.particles * kBytesPerParticle;
+  return e;
+}
+
+double available_memory_bytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kib = 0;
+  std::string unit;
+  while (in >> key >> kib >> unit)
+    if (key == "MemAvailable:") return kib * 1024;
+  return 0;  // unknown
+}
+
+void check_resources(const SceneDesc& d, const std::string& file, double available_bytes) {
+  const ResourceEstimate e = estimate_resources(d);
+  char buf[300];
+  if (!(e.lattice_sites <= kMaxLatticeSites)) {
+    std::snprintf(buf, sizeof buf,
+                  "expected a spacing giving at most %.0e lattice sites in the tank, got about "
+                  "%.3g at l0 = %g m",
+                  kMaxLatticeSites, e.lattice_sites, d.l0);
+    throw SceneError(file, "resolution.l0", buf);
+  }
+  if (!(e.particles <= kMaxParticles)) {
+    std::snprintf(buf, sizeof buf,
+                  "expected a spacing giving at most %.0e particles, got about %.3g (%.3g GB) at "
+                  "l0 = %g m",
+                  kMaxParticles, e.particles, e.bytes / 1e9, d.l0);
+    throw SceneError(file, "resolution.l0", buf);
+  }
+  if (available_bytes > 0 && e.bytes > available_bytes) {
+    std::snprintf(buf, sizeof buf,
+                  "about %.3g particles need about %.3g GB, more than the %.3g GB of memory "
+                  "available (MemAvailable): expected a coarser l0 than %g m",
+                  e.particles, e.bytes / 1e9, available_bytes / 1e9, d.l0);
+    throw SceneError(file, "resolution.l0", buf);
+  }
+}
+
 LoadedScene load_scene(const std::string& file, const std::vector<std::string>& sets) {
   Origins origins;
   json doc = read_scene_chain(file, origins);
   for (const std::string& s : sets) apply_set(doc, s, file, origins);
   LoadedScene out;
   out.file = file;
-  out.resolved = resolve_scene(doc, file, origins);
+  out.resolved = resolve_scene(doc, file, origins, &out.warnings);
   out.desc = to_scene_desc(out.resolved);
+  check_resources(out.desc, file, available_memory_bytes());
   return out;
 }
 

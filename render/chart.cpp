@@ -20,7 +20,9 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   if (!(hi > lo) || target < 1) return {};
   const auto ticks_for = [&](double step) {
     std::vector<double> t;
-    for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step)
+    // bounded: a step below the values' round-off would never reach hi
+    for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step && t.size() < 1000;
+         v += step)
       t.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
     return t;
   };
