@@ -62,7 +62,16 @@ class StateWriter {
 class StateReader {
  public:
   // what: the file, named in errors
-  StateReader(std::istream& in, std::string what) : in_(in), what_(std::move(what)) {}
+  StateReader(std::istream& in, std::string what) : in_(in), what_(std::move(what)) {
+    // what the stream still holds bounds every length read from it, before anything is allocated
+    const auto here = in_.tellg();
+    if (here >= 0 && in_.seekg(0, std::ios::end)) {
+      const auto end = in_.tellg();
+      in_.seekg(here);
+      if (end >= here) left_ = static_cast<std::uint64_t>(end - here);
+    }
+    in_.clear();
+  }
   template <class... T>
   void operator()(T&... items) {
     (get(items), ...);
@@ -73,8 +82,9 @@ class StateReader {
 
  private:
   void bytes(void* p, std::size_t n) {
-    if (!in_.read(static_cast<char*>(p), static_cast<std::streamsize>(n)))
+    if (n > left_ || !in_.read(static_cast<char*>(p), static_cast<std::streamsize>(n)))
       fail("ends early (truncated checkpoint?)");
+    left_ -= n;
   }
   std::uint64_t size() {
     std::uint64_t n = 0;
@@ -83,7 +93,7 @@ class StateReader {
   }
   void get(std::string& s) {
     const auto n = size();
-    if (n > (1u << 30)) fail("corrupt string length");
+    if (n > left_) fail("corrupt string length " + std::to_string(n) + " (more than the file holds)");
     s.resize(n);
     bytes(s.data(), n);
   }
@@ -96,7 +106,10 @@ class StateReader {
   template <class T>
   void get(std::vector<T>& v) {
     const auto n = size();
-    if (n > (1u << 28)) fail("corrupt array length");
+    // each item takes at least one byte of the file (sizeof(T) when trivially copyable)
+    const std::uint64_t item = std::is_trivially_copyable_v<T> ? sizeof(T) : 1;
+    if (n > (1u << 28) || n > left_ / item)
+      fail("corrupt array length " + std::to_string(n) + " (more than the file holds)");
     v.resize(n);
     if constexpr (std::is_trivially_copyable_v<T>)
       bytes(v.data(), n * sizeof(T));
@@ -120,6 +133,7 @@ class StateReader {
   }
   std::istream& in_;
   std::string what_;
+  std::uint64_t left_ = UINT64_MAX;  // bytes left in the stream (unbounded if it cannot seek)
 };
 
 }  // namespace slosh

@@ -187,8 +187,8 @@ TEST_F(Cli, SimulationFailureExitsThreeAndKeepsTheRun) {
   EXPECT_GE(lines, 2);  // header and the row at t = 0
   EXPECT_TRUE(fs::exists(out / "snapshots" / "particles.pvd"));
   EXPECT_TRUE(fs::exists(out / "snapshots" / "particles_failed.vtp")) << r.output;
-  // written after every step here (--checkpoint-every 1e-9), removed: resuming would fail again
-  EXPECT_FALSE(fs::exists(out / "checkpoint.bin"));
+  // written after every step here (--checkpoint-every 1e-9): a failure never removes it
+  EXPECT_TRUE(fs::exists(out / "checkpoint.bin"));
 }
 
 // --resume continues from DIR/checkpoint.bin: a finished run is extended to a later time.end,

@@ -1,0 +1,209 @@
+// Checkpoints are never trusted blindly and never lost: a damaged, truncated or older file is
+// refused with exit status 2, a failure keeps the file, and a run killed at random moments (some
+// of them while it writes its checkpoint) resumes to outputs bitwise those of a run straight through.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "app/shell_command.h"
+#include "checkpoint.h"
+#include "state_io.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using shell::quote;
+using shell::Result;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return buf.str();
+}
+
+// A small tank (about 300 particles) stepped with a fixed step, a checkpoint after every step.
+const char* kScene = R"({
+  "resolution": {"l0": 0.005},
+  "time": {"end": 0.06, "fixed_dt": 5e-4},
+  "tank": {"width": 0.2, "height": 0.1, "motion": {"amplitude_deg": 4, "period": 0.5}},
+  "fluid": {"density": 1000, "viscosity": 1e-6, "blocks": [{"min": [0, 0], "max": [0.2, 0.03]}]},
+  "solids": [{"min": [0.1, 0], "max": [0.105, 0.02], "clamp": ["bottom"]}],
+  "output": {"probe_interval": 0.001, "snapshot_interval": 0.01}
+})";
+
+class Checkpoints : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(SLOSH_BINARY)) << "slosh not built: " << SLOSH_BINARY;
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("slosh_ckpt_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    scene_ = dir_ / "scene.json";
+    std::ofstream(scene_) << kScene;
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::vector<std::string> args(const fs::path& out, bool resume) const {
+    std::vector<std::string> a = {SLOSH_BINARY, "run", scene_.string(), "--no-render", "-j", "1",
+                                  "--checkpoint-every", "1e-9", "--out", out.string()};
+    if (resume) a.push_back("--resume");
+    return a;
+  }
+  Result run(const fs::path& out, bool resume, const std::string& extra = "") const {
+    std::string cmd;
+    for (const std::string& a : args(out, resume)) cmd += quote(a) + " ";
+    return shell::run(cmd + extra);
+  }
+
+  fs::path dir_, scene_;
+};
+
+}  // namespace
+
+TEST_F(Checkpoints, DamagedTruncatedOrOlderFilesAreRefused) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run(out, false, "--set time.end=0.01").status, 0);
+  const fs::path ck = out / "checkpoint.bin";
+  const std::string good = read(ck);
+  ASSERT_GT(good.size(), 1000u);
+
+  std::string flipped = good;
+  flipped[flipped.size() / 2] ^= 0x10;  // one bit in the middle of the state
+  std::ofstream(ck, std::ios::binary | std::ios::trunc) << flipped;
+  Result r = run(out, true, "--set time.end=0.02");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("checkpoint.bin: checksum mismatch"), std::string::npos) << r.output;
+
+  std::ofstream(ck, std::ios::binary | std::ios::trunc) << good.substr(0, good.size() - 100);
+  r = run(out, true, "--set time.end=0.02");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("truncated or damaged"), std::string::npos) << r.output;
+
+  // format 1: the magic, then straight to the scene
+  std::ostringstream old;
+  slosh::StateWriter w(old);
+  w(std::string("slosh-checkpoint-1"), std::string("{}"));
+  std::ofstream(ck, std::ios::binary | std::ios::trunc) << old.str();
+  r = run(out, true, "--set time.end=0.02");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("earlier slosh (format 1"), std::string::npos) << r.output;
+
+  // another build's
+  std::string other = good;
+  const std::string build = slosh::app::checkpoint_build();
+  const auto at = other.find(build);
+  ASSERT_NE(at, std::string::npos);
+  other[at + build.size() - 1] ^= 1;
+  std::ofstream(ck, std::ios::binary | std::ios::trunc) << other;
+  r = run(out, true, "--set time.end=0.02");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("resume with the build that wrote it"), std::string::npos) << r.output;
+
+  // every failure above left the file as it was
+  EXPECT_EQ(read(ck), other);
+}
+
+// An array length field of 2^60 is refused before anything is allocated.
+TEST(StateReader, HugeLengthFieldsAreRefusedBeforeAllocating) {
+  std::ostringstream bytes;
+  slosh::StateWriter w(bytes);
+  w(std::uint64_t{1} << 60, 1.0, 2.0);
+  std::istringstream in(bytes.str());
+  slosh::StateReader r(in, "test.bin");
+  std::vector<double> v;
+  try {
+    r(v);
+    FAIL() << "read a vector of 2^60 doubles";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("corrupt array length"), std::string::npos) << e.what();
+  }
+  std::istringstream in2(bytes.str());
+  slosh::StateReader r2(in2, "test.bin");
+  std::string s;
+  EXPECT_THROW(r2(s), std::runtime_error);
+}
+
+// A resumed run that fails before its first step (its probes.csv is gone) keeps the checkpoint.
+TEST_F(Checkpoints, AFailureNeverDeletesTheCheckpoint) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run(out, false, "--set time.end=0.01").status, 0);
+  const std::string good = read(out / "checkpoint.bin");
+  fs::remove(out / "probes.csv");
+  const Result r = run(out, true, "--set time.end=0.02");
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("probes.csv"), std::string::npos) << r.output;
+  ASSERT_TRUE(fs::exists(out / "checkpoint.bin"));
+  EXPECT_EQ(read(out / "checkpoint.bin"), good);
+}
+
+// SIGKILL at random moments, each followed by --resume (or a fresh start when the kill came
+// before the first checkpoint): the end is bitwise the run straight through.
+TEST_F(Checkpoints, KilledAtRandomMomentsResumesBitwise) {
+  const fs::path straight = dir_ / "straight", killed = dir_ / "killed";
+  const Result ref = run(straight, false);
+  ASSERT_EQ(ref.status, 0) << ref.output;
+
+  std::mt19937 rng(31);
+  std::uniform_int_distribution<int> pause_ms(20, 250);
+  int kills = 0, during_write = 0, attempts = 0;
+  bool finished = false;
+  while (kills < 24 && attempts < 200 && !finished) {
+    ++attempts;
+    const bool resume = fs::exists(killed / "checkpoint.bin");
+    std::vector<std::string> a = args(killed, resume);
+    std::vector<char*> argv;
+    for (std::string& s : a) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      const int null = ::open("/dev/null", O_WRONLY);
+      dup2(null, STDOUT_FILENO);
+      dup2(null, STDERR_FILENO);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms(rng)));
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) {  // it ended before the kill
+      ASSERT_TRUE(WIFEXITED(status));
+      ASSERT_EQ(WEXITSTATUS(status), 0) << "attempt " << attempts;
+      finished = true;
+      break;
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFSIGNALED(status));
+    ++kills;
+    if (fs::exists(killed / "checkpoint.bin.tmp")) ++during_write;
+  }
+  if (!finished) {
+    const Result last = run(killed, fs::exists(killed / "checkpoint.bin"));
+    ASSERT_EQ(last.status, 0) << last.output;
+  }
+  std::cout << kills << " kills, " << during_write << " of them while a checkpoint was written\n";
+  EXPECT_GE(kills, 20) << "the run finishes too early to be killed 20 times";
+  EXPECT_GE(during_write, 1);
+
+  EXPECT_EQ(read(killed / "probes.csv"), read(straight / "probes.csv"));
+  int snapshots = 0;
+  for (const auto& e : fs::directory_iterator(straight / "snapshots")) {
+    ++snapshots;
+    EXPECT_EQ(read(killed / "snapshots" / e.path().filename()), read(e.path())) << e.path();
+  }
+  EXPECT_EQ(snapshots, 8);  // t = 0, 10, ..., 60 ms and particles.pvd
+}
