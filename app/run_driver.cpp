@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <new>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -57,7 +58,8 @@ void write_atomic(const fs::path& path, const std::string& text) {
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << text;
-    if (!out.flush()) throw std::runtime_error("cannot write " + tmp.string());
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + tmp.string() + " (disk full?)");
   }
   fs::rename(tmp, path);
 }
@@ -236,6 +238,11 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   } catch (const std::invalid_argument& e) {
     log << "slosh: " << scene.file << ": invalid scene: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    log << "slosh: " << scene.file << ": key \"resolution.l0\": expected a spacing whose "
+        << "particles fit in memory, got l0 = " << number(desc.l0) << " m (about "
+        << number(estimate_resources(desc).particles) << " particles): out of memory\n";
+    return kExitBadInput;
   } catch (const std::exception& e) {
     log << "slosh: " << scene.file << ": setting up the simulation failed: " << e.what() << '\n';
     return kExitSimulationFailed;
@@ -294,11 +301,14 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   rec.n0 = sim->n0();
   rec.lambda = sim->lambda();
   rec.render = options.render ? "pending" : "skipped";
-  rec.warnings = sim->warnings();
+  rec.warnings = scene.warnings;
+  for (const std::string& w : sim->warnings()) rec.warnings.push_back(w);
   for (const std::string& w : rec.warnings)
     log << "slosh: warning: " << scene.file << ": " << w << '\n';
   const fs::path run_json = dir / "run.json";
-  auto save_record = [&]() { write_atomic(run_json, rec.to_json().dump(2) + "\n"); };
+  auto save_record = [&]() {
+    write_atomic(run_json, rec.to_json().dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  };
 
   const auto start = Clock::now();
   auto wall = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
@@ -379,8 +389,6 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     // the end state too: --resume with a later time.end extends the run
     if (options.checkpoint_every_s > 0) save_checkpoint();
   } catch (const std::exception& e) {
-    std::error_code ec;
-    fs::remove(ck_path, ec);  // resuming would fail the same way
     progress.finish(sim->time(), sim->steps());
     sync();
     rec.status = "failed";

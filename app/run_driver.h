@@ -25,7 +25,7 @@ struct RunOptions {
   std::vector<std::string> command_line, sets;  // recorded in run.json ("invocation")
   bool progress_tty = false;  // true: a redrawn progress bar; false: plain lines every ~10 %
   // Wall seconds between checkpoints (DIR/checkpoint.bin, checkpoint.h; the end state is saved
-  // too, a failed run removes it); 0: none. resume: continue the run in DIR from its checkpoint
+  // too; a failure never removes it); 0: none. resume: continue the run in DIR from its checkpoint
   // (the same scene and --set values; a later time.end extends a finished run), its probes.csv
   // and snapshots cut back to it.
   double checkpoint_every_s = 600;

@@ -111,7 +111,8 @@ void write_vtp(const std::string& path, const Snapshot& snap) {
   out << xml.str();
   out.write(blob.data(), static_cast<std::streamsize>(blob.size()));
   out << "\n</AppendedData>\n</VTKFile>\n";
-  if (!out) throw std::runtime_error("write failed: " + path);
+  out.close();  // the last of the buffer reaches the file here: a full disk shows now
+  if (!out) throw std::runtime_error("write failed (disk full?): " + path);
 }
 
 Snapshot read_vtp(const std::string& path) {
@@ -188,6 +189,8 @@ void write_pvd(const std::string& path, const std::vector<std::pair<double, std:
   for (const auto& [t, file] : entries)
     out << "<DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << file << "\"/>\n";
   out << "</Collection>\n</VTKFile>\n";
+  out.close();
+  if (!out) throw std::runtime_error("write failed (disk full?): " + path);
 }
 
 std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
