@@ -151,19 +151,33 @@ TEST_F(Checkpoints, AFailureNeverDeletesTheCheckpoint) {
 }
 
 // SIGKILL at random moments, each followed by --resume (or a fresh start when the kill came
-// before the first checkpoint): the end is bitwise the run straight through.
+// before the first checkpoint): the end is bitwise the run straight through. Each kill waits
+// until the run has written output past where it started (a busy machine starts slowly), then
+// every third one strikes while checkpoint.bin.tmp is open, the others after a random pause.
+// A run that ends before 24 kills is started afresh, so the count does not depend on the speed.
 TEST_F(Checkpoints, KilledAtRandomMomentsResumesBitwise) {
   const fs::path straight = dir_ / "straight", killed = dir_ / "killed";
   const Result ref = run(straight, false);
   ASSERT_EQ(ref.status, 0) << ref.output;
 
+  using namespace std::chrono_literals;
+  auto size_of = [](const fs::path& p) {
+    std::error_code ec;
+    const auto n = fs::file_size(p, ec);
+    return ec ? std::uintmax_t{0} : n;
+  };
   std::mt19937 rng(31);
-  std::uniform_int_distribution<int> pause_ms(20, 250);
+  std::uniform_int_distribution<int> pause_ms(0, 30);
   int kills = 0, during_write = 0, attempts = 0;
-  bool finished = false;
-  while (kills < 24 && attempts < 200 && !finished) {
+  bool fresh = true;
+  while (attempts < 400 && kills < 24) {
     ++attempts;
-    const bool resume = fs::exists(killed / "checkpoint.bin");
+    // a kill's leftover would look like the next run's write in progress (it is truncated and
+    // replaced by that write either way)
+    fs::remove(killed / "checkpoint.bin.tmp");
+    const bool resume = !fresh && fs::exists(killed / "checkpoint.bin");
+    fresh = false;
+    const std::uintmax_t probes_before = resume ? size_of(killed / "probes.csv") : 0;
     std::vector<std::string> a = args(killed, resume);
     std::vector<char*> argv;
     for (std::string& s : a) argv.push_back(s.data());
@@ -177,13 +191,26 @@ TEST_F(Checkpoints, KilledAtRandomMomentsResumesBitwise) {
       execv(argv[0], argv.data());
       _exit(127);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms(rng)));
     int status = 0;
-    if (waitpid(pid, &status, WNOHANG) == pid) {  // it ended before the kill
+    auto exited = [&] { return waitpid(pid, &status, WNOHANG) == pid; };
+    bool done = false;
+    const auto give_up = std::chrono::steady_clock::now() + 60s;
+    while (!(done = exited()) && size_of(killed / "probes.csv") <= probes_before &&
+           std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(1ms);
+    if (!done && kills % 3 == 0) {
+      while (!(done = exited()) && !fs::exists(killed / "checkpoint.bin.tmp") &&
+             std::chrono::steady_clock::now() < give_up)
+        std::this_thread::yield();
+    } else if (!done) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms(rng)));
+      done = exited();
+    }
+    if (done) {  // it reached time.end before the kill
       ASSERT_TRUE(WIFEXITED(status));
       ASSERT_EQ(WEXITSTATUS(status), 0) << "attempt " << attempts;
-      finished = true;
-      break;
+      fresh = true;  // not killed often enough yet: once more from the start
+      continue;
     }
     kill(pid, SIGKILL);
     waitpid(pid, &status, 0);
@@ -191,13 +218,11 @@ TEST_F(Checkpoints, KilledAtRandomMomentsResumesBitwise) {
     ++kills;
     if (fs::exists(killed / "checkpoint.bin.tmp")) ++during_write;
   }
-  if (!finished) {
-    const Result last = run(killed, fs::exists(killed / "checkpoint.bin"));
-    ASSERT_EQ(last.status, 0) << last.output;
-  }
+  const Result last = run(killed, fs::exists(killed / "checkpoint.bin"));
+  ASSERT_EQ(last.status, 0) << last.output;
   std::cout << kills << " kills, " << during_write << " of them while a checkpoint was written\n";
   EXPECT_GE(kills, 20) << "the run finishes too early to be killed 20 times";
-  EXPECT_GE(during_write, 1);
+  EXPECT_GE(during_write, 4);
 
   EXPECT_EQ(read(killed / "probes.csv"), read(straight / "probes.csv"));
   int snapshots = 0;

@@ -141,7 +141,7 @@ TEST_F(Loader, DefaultsFilledAndConsistentWithSceneDesc) {
 TEST_F(Loader, SolidDefaultsAndFields) {
   json doc = minimal();
   doc["solids"] = json::parse(R"([{"min": [0.3, 0], "max": [0.304, 0.05], "clamp": ["bottom"]},
-    {"min": [0.1, 0], "max": [0.104, 0.05], "youngs_modulus": 5e5, "break_strain": 0.05,
+    {"min": [0, 0], "max": [0.004, 0.05], "youngs_modulus": 5e5, "break_strain": 0.05,
      "clamp": ["bottom", "left"], "spacing_ratio": 0.25}])");
   const auto d = load_scene(write("solid.json", doc)).desc;
   ASSERT_EQ(d.solids.size(), 2u);
