@@ -11,6 +11,21 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 option(SLOSH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SLOSH_WITH_RENDER "Build the OSMesa renderer" ON)
+option(SLOSH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SLOSH_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+
+if(SLOSH_SANITIZE)
+  # every UB report is an error: the tests fail on it instead of printing and going on
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SLOSH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SLOSH_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CHOLMOD REQUIRED)
@@ -30,6 +45,9 @@ add_subdirectory(app)
 if(SLOSH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SLOSH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(SLOSH_WITH_RENDER)
