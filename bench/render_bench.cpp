@@ -113,9 +113,10 @@ void update_markdown(const std::string& path, const std::string& key, const std:
   out << begin << "\n"
       << "Rows written by bench/render_bench.cpp (build target slosh_render_bench; each row names its\n"
       << "command): a synthetic state of the paper's benchmark size at l0 = 2 mm, with the probe strip.\n"
-      << "`draw` is the OSMesa (llvmpipe) render into memory, `png` the PNG encode (stb_image_write\n"
-      << "with zlib level 2) and write. `slosh render` overlaps the two: one frame's PNG is written\n"
-      << "while the next is drawn. The machine is shared: the 1-min load average says how busy it was.\n\n"
+      << "`draw` is the OSMesa (llvmpipe) render into memory, `png` the PNG encode (render/image.cpp:\n"
+      << "no filter, zlib level 2, buffers kept from frame to frame) and write. `slosh render`\n"
+      << "overlaps the two: one frame's PNG is written while the next is drawn.\n"
+      << "The machine is shared: the 1-min load average says how busy it was.\n\n"
       << "| configuration | particles drawn | frames | draw ms/frame | png ms/frame | total ms/frame | machine (1-min load) | command |\n"
       << "|---|---|---|---|---|---|---|---|\n";
   for (const std::string& r : rows) out << r << "\n";
@@ -175,6 +176,7 @@ int main(int argc, char** argv) {
   }
   std::filesystem::create_directories(out_dir);
   slosh::render::FrameRenderer renderer(settings);
+  slosh::render::PngWriter png;
 
   using clock = std::chrono::steady_clock;
   double draw_s = 0, png_s = 0;
@@ -186,7 +188,7 @@ int main(int argc, char** argv) {
     const auto t1 = clock::now();
     char name[64];
     std::snprintf(name, sizeof name, "/frame_%06d.png", f);
-    slosh::render::write_png(out_dir + name, img);
+    png.write(out_dir + name, img);
     const auto t2 = clock::now();
     draw_s += std::chrono::duration<double>(t1 - t0).count();
     png_s += std::chrono::duration<double>(t2 - t1).count();

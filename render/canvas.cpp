@@ -84,6 +84,7 @@ struct Canvas::Impl {
   OSMesaContext ctx = nullptr;
   Image image;  // OSMesa renders straight into image.rgba
   GLuint program = 0, vbo = 0;
+  std::size_t vbo_bytes = 0;  // the buffer's size: refilled in place while a frame fits
   GLint loc_pos = -1, loc_local = -1, loc_radii = -1, loc_color = -1, loc_size = -1;
   std::vector<Vertex> verts;
   std::vector<TextItem> texts;
@@ -245,8 +246,13 @@ const Image& Canvas::finish() {
     glUseProgram(m.program);
     glUniform2f(m.loc_size, static_cast<float>(m.w), static_cast<float>(m.h));
     glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.verts.size() * sizeof(Vertex)),
-                 m.verts.data(), GL_STREAM_DRAW);
+    // a new buffer for every frame would cost fresh memory (page faults) each time
+    const std::size_t bytes = m.verts.size() * sizeof(Vertex);
+    if (bytes > m.vbo_bytes) {
+      m.vbo_bytes = bytes + bytes / 4;
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vbo_bytes), nullptr, GL_STREAM_DRAW);
+    }
+    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), m.verts.data());
     const auto attrib = [](GLint loc, int n, std::size_t offset) {
       glEnableVertexAttribArray(static_cast<GLuint>(loc));
       glVertexAttribPointer(static_cast<GLuint>(loc), n, GL_FLOAT, GL_FALSE, sizeof(Vertex),

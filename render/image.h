@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,23 @@ struct Image {
   }
 };
 
-// Writes an RGB PNG (alpha dropped: frames are opaque). Throws std::runtime_error on failure.
+// Writes RGB PNGs (alpha dropped: frames are opaque). Keeps its buffers and zlib's state from one
+// image to the next: fresh memory for each frame costs about as much in page faults as the
+// encoding. Throws std::runtime_error on failure. Used by one thread at a time.
+class PngWriter {
+ public:
+  PngWriter();
+  ~PngWriter();
+  PngWriter(const PngWriter&) = delete;
+  PngWriter& operator=(const PngWriter&) = delete;
+  void write(const std::string& path, const Image& image);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One image: a PngWriter of its own.
 void write_png(const std::string& path, const Image& image);
 
 }  // namespace slosh::render

@@ -113,6 +113,7 @@ RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings 
     FrameRenderer renderer(settings);
     // PNG encoding costs about as much as drawing: frame i is written on a second thread while
     // frame i + 1 is drawn (declared in this order so the writer finishes before `written` goes)
+    PngWriter png;
     Image written;
     std::future<void> writing;
     const int total = static_cast<int>(entries.size());
@@ -129,8 +130,8 @@ RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings 
       const Image& image = renderer.render(snap, have_probes ? &probes : nullptr);
       if (writing.valid()) writing.get();  // rethrows a failed write
       written = image;
-      writing = std::async(std::launch::async, [&written, path = (frames / name).string()] {
-        write_png(path, written);
+      writing = std::async(std::launch::async, [&png, &written, path = (frames / name).string()] {
+        png.write(path, written);
       });
       result.frames = i;  // frames finished writing
       if (options.progress) options.progress(i + 1, total);
