@@ -23,6 +23,15 @@ SceneError::SceneError(std::string file, std::string key, const std::string& mes
 
 namespace {
 
+const char* pressure_solver_name(PressureSolverKind kind) {
+  switch (kind) {
+    case PressureSolverKind::Amg: return "amg";
+    case PressureSolverKind::Cg: return "cg";
+    case PressureSolverKind::Cholmod: return "cholmod";
+  }
+  return "cholmod";
+}
+
 std::string fmt_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
@@ -275,13 +284,12 @@ std::vector<KeySpec> make_schema() {
       "distance from the surface particles' centres out to the free surface, where p = 0; the "
       "surface particles take p = rho f.n times it (0: p = 0 on them, Eq. 11 as printed)")
       .lo = ge(0);
-  add("pressure.solver", KeyType::String,
-      d.pressure_solver == PressureSolverKind::Cg ? "cg" : "cholmod", "",
-      "\"cg\" (incomplete-Cholesky preconditioned CG, warm-started) or \"cholmod\" (sparse "
-      "Cholesky)")
-      .choices = {"cholmod", "cg"};
+  add("pressure.solver", KeyType::String, pressure_solver_name(d.pressure_solver), "",
+      "\"amg\" (CG preconditioned by smoothed-aggregation multigrid, warm-started), \"cg\" "
+      "(incomplete-Cholesky preconditioned CG, warm-started) or \"cholmod\" (sparse Cholesky)")
+      .choices = {"amg", "cg", "cholmod"};
   add("pressure.cg_tolerance", KeyType::Number, d.cg_tolerance, "",
-      "cg: relative residual tolerance (looser than 1e-2 is no pressure solve; tighter than 1e-14 "
+      "amg, cg: relative residual tolerance (looser than 1e-2 is no pressure solve; tighter than 1e-14 "
       "is below round-off)");
   {
     KeySpec& k = s.back();
@@ -1036,8 +1044,12 @@ SceneDesc to_scene_desc(const json& r) {
   d.pressure_relaxation = r["pressure"]["relaxation"];
   d.gradient_correction = r["pressure"]["gradient_correction"];
   d.surface_offset = r["pressure"]["surface_offset"];
-  d.pressure_solver =
-      r["pressure"]["solver"] == "cg" ? PressureSolverKind::Cg : PressureSolverKind::Cholmod;
+  {
+    const std::string solver = r["pressure"]["solver"];
+    d.pressure_solver = solver == "amg"  ? PressureSolverKind::Amg
+                        : solver == "cg" ? PressureSolverKind::Cg
+                                         : PressureSolverKind::Cholmod;
+  }
   d.cg_tolerance = r["pressure"]["cg_tolerance"];
   d.collision_distance = r["collision"]["distance"];
   d.collision_restitution = r["collision"]["restitution"];

@@ -30,8 +30,8 @@ struct Row {
   double l0;
   bool shuffled;
   long unknowns, nonzeros;
-  double cholmod_ms, cg_ms, amd_ms;
-  int cg_iterations, amd_iterations;
+  double cholmod_ms, cg_ms, amd_ms, amg_ms;
+  int cg_iterations, amd_iterations, amg_iterations, amg_levels;
   double rel_diff;
 };
 
@@ -71,7 +71,10 @@ Row measure(double l0, bool shuffled, int repeat) {
   auto chol = make_pressure_solver(PressureSolverKind::Cholmod, sc.cg_tolerance);
   auto cg = make_pressure_solver(PressureSolverKind::Cg, sc.cg_tolerance, IcOrdering::Natural);
   auto amd = make_pressure_solver(PressureSolverKind::Cg, sc.cg_tolerance, IcOrdering::Amd);
-  Eigen::VectorXd p_chol = Eigen::VectorXd::Zero(s.size()), p_cg = p_chol, p_amd = p_chol;
+  // rebuilt for each solve: a cold solve includes the hierarchy's setup
+  auto amg = make_pressure_solver(PressureSolverKind::Amg, sc.cg_tolerance, IcOrdering::Natural, 1);
+  Eigen::VectorXd p_chol = Eigen::VectorXd::Zero(s.size()), p_cg = p_chol, p_amd = p_chol,
+                  p_amg = p_chol;
   // the fastest of the repeats: on a shared machine the others measure the neighbours too
   auto time_ms = [&](PressureSolver& solver, Eigen::VectorXd& p) {
     double best = 1e300;
@@ -84,13 +87,17 @@ Row measure(double l0, bool shuffled, int repeat) {
     }
     return best;
   };
-  Row row{l0, shuffled, sys.A.rows(), sys.A.nonZeros(), 0, 0, 0, 0, 0, 0};
+  Row row{l0, shuffled, sys.A.rows(), sys.A.nonZeros(), 0, 0, 0, 0, 0, 0, 0, 0, 0};
   row.cholmod_ms = time_ms(*chol, p_chol);
   row.cg_ms = time_ms(*cg, p_cg);
   row.cg_iterations = cg->last_iterations();
   row.amd_ms = time_ms(*amd, p_amd);
   row.amd_iterations = amd->last_iterations();
-  row.rel_diff = std::max((p_chol - p_cg).norm(), (p_chol - p_amd).norm()) / p_chol.norm();
+  row.amg_ms = time_ms(*amg, p_amg);
+  row.amg_iterations = amg->last_iterations();
+  row.amg_levels = amg->levels();
+  row.rel_diff = std::max({(p_chol - p_cg).norm(), (p_chol - p_amd).norm(), (p_chol - p_amg).norm()}) /
+                 p_chol.norm();
   return row;
 }
 
@@ -109,17 +116,18 @@ int main(int argc, char** argv) {
         << "recomputed with each factorisation). Particles in the tank's lattice order, and shuffled.\n"
         << "All solvers in one run, on " << slosh::bench::cpu_model() << " (1-min load "
         << slosh::bench::load_average() << " at the start).\n\n"
-        << "| l0 (mm) | particle order | unknowns | nonzeros | CHOLMOD ms | ICCG natural ms | iterations | ICCG AMD ms | iterations | natural / AMD time | ICCG natural / CHOLMOD time | max |p_cg - p_chol| / |p_chol| |\n"
-        << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (double l0 : {0.004, 0.002})
+        << "| l0 (mm) | particle order | unknowns | nonzeros | CHOLMOD ms | ICCG natural ms | iterations | ICCG AMD ms | iterations | AMG-CG ms | iterations | levels | ICCG natural us/unknown | AMG-CG us/unknown | max |p - p_chol| / |p_chol| |\n"
+        << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (double l0 : {0.004, 0.002, 0.001})
     for (bool shuffled : {false, true}) {
       const Row r = measure(l0, shuffled, repeat);
-      char line[320];
+      char line[400];
       std::snprintf(line, sizeof line,
-                    "| %.0f | %s | %ld | %ld | %.1f | %.1f | %d | %.1f | %d | %.2f | %.2f | %.1e |\n",
+                    "| %.0f | %s | %ld | %ld | %.1f | %.1f | %d | %.1f | %d | %.1f | %d | %d | %.2f | %.2f | %.1e |\n",
                     1e3 * r.l0, r.shuffled ? "shuffled" : "lattice", r.unknowns, r.nonzeros,
-                    r.cholmod_ms, r.cg_ms, r.cg_iterations, r.amd_ms, r.amd_iterations,
-                    r.cg_ms / r.amd_ms, r.cg_ms / r.cholmod_ms, r.rel_diff);
+                    r.cholmod_ms, r.cg_ms, r.cg_iterations, r.amd_ms, r.amd_iterations, r.amg_ms,
+                    r.amg_iterations, r.amg_levels, 1e3 * r.cg_ms / r.unknowns,
+                    1e3 * r.amg_ms / r.unknowns, r.rel_diff);
       std::fputs(line, stdout);
       table << line;
     }

@@ -25,6 +25,7 @@ void surface_values(const NeighbourList& nl, const ParticleState& s, const Eigen
                     Eigen::VectorXd& p_s) {
   const int count = static_cast<int>(s.size());
   p_s.setZero(count);
+#pragma omp parallel for schedule(static)
   for (int i = 0; i < count; ++i) {
     if (!surface[i] || (s.kind[i] != Kind::Fluid && s.kind[i] != Kind::Solid)) continue;
     Eigen::Vector2d m(0, 0);  // points from i towards its neighbours' side (inwards)
@@ -74,24 +75,63 @@ void assemble_ppe(const NeighbourList& nl, const ParticleState& s, const Eigen::
     }
   const int rows = static_cast<int>(sys.particle_of.size());
   sys.b.resize(rows);
-  sys.triplets.clear();
+  // straight into compressed storage: a count of each row's entries, their offsets, then the
+  // rows filled in parallel (each row on its own, so the thread count cannot change a value).
+  // The matrix is symmetric, so the rows written as Eigen's columns give A itself.
+  sys.row_start.assign(static_cast<std::size_t>(rows) + 1, 0);
+  auto couples = [&](const Neighbour& nb) {
+    return s.kind[nb.j] != Kind::Dummy && nb.w_lap != 0;
+  };
+#pragma omp parallel for schedule(static)
+  for (int r = 0; r < rows; ++r) {
+    const int i = sys.particle_of[r];
+    int entries = 1;  // the diagonal
+    for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb)
+      if (couples(*nb) && sys.unknown_of[nb->j] >= 0) ++entries;
+    sys.row_start[static_cast<std::size_t>(r) + 1] = entries;
+  }
+  for (int r = 0; r < rows; ++r) sys.row_start[r + 1] += sys.row_start[r];
+  const int nonzeros = sys.row_start[rows];
+  sys.A.resize(rows, rows);
+  sys.A.resizeNonZeros(nonzeros);
+  int* outer = sys.A.outerIndexPtr();
+  int* inner = sys.A.innerIndexPtr();
+  double* value = sys.A.valuePtr();
+  std::copy(sys.row_start.begin(), sys.row_start.end(), outer);
   const double scale = set.lambda * set.n0_lap / (2.0 * kDim);
   const double rho = set.density, dt = set.dt;
+#pragma omp parallel for schedule(static)
   for (int r = 0; r < rows; ++r) {
     const int i = sys.particle_of[r];
     double diag = 0, known = 0;
+    int at = outer[r];
     for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
-      if (s.kind[nb->j] == Kind::Dummy) continue;
-      if (nb->w_lap == 0) continue;
+      if (!couples(*nb)) continue;
       diag += nb->w_lap;
       const int c = sys.unknown_of[nb->j];
-      if (c >= 0)
-        sys.triplets.emplace_back(r, c, -nb->w_lap);
-      else
+      if (c >= 0) {
+        inner[at] = c;
+        value[at] = -nb->w_lap;
+        ++at;
+      } else {
         known += nb->w_lap * sys.p_surface[nb->j];
+      }
     }
     // a tiny compressibility keeps an isolated cluster (no surface neighbour) non-singular
-    sys.triplets.emplace_back(r, r, diag * (1.0 + 1e-9) + 1e-12);
+    inner[at] = r;
+    value[at] = diag * (1.0 + 1e-9) + 1e-12;
+    // ascending columns, as Eigen's sparse storage requires (insertion sort: a row is short)
+    for (int k = outer[r] + 1; k < outer[r + 1]; ++k) {
+      const int c = inner[k];
+      const double v = value[k];
+      int m = k;
+      for (; m > outer[r] && inner[m - 1] > c; --m) {
+        inner[m] = inner[m - 1];
+        value[m] = value[m - 1];
+      }
+      inner[m] = c;
+      value[m] = v;
+    }
     const double compression = (s.n[i] - set.n0) / set.n0;
     double rhs = -set.relaxation * rho / (dt * dt) * compression;
     if (set.source == PressureSource::Mixed)
@@ -99,14 +139,13 @@ void assemble_ppe(const NeighbourList& nl, const ParticleState& s, const Eigen::
             set.gamma * rho / (dt * dt) * compression;
     sys.b[r] = -scale * rhs + known;
   }
-  sys.A.resize(rows, rows);
-  sys.A.setFromTriplets(sys.triplets.begin(), sys.triplets.end());
 }
 
 void solve_ppe(PpeSystem& sys, PressureSolver& solver, Eigen::VectorXd& p) {
   const int rows = static_cast<int>(sys.particle_of.size());
   sys.x.resize(rows);
   for (int r = 0; r < rows; ++r) sys.x[r] = p[sys.particle_of[r]];  // warm start
+  solver.set_unknowns(sys.particle_of);
   if (rows > 0) solver.solve(sys.A, sys.b, sys.x);
   p = sys.p_surface;
   for (int r = 0; r < rows; ++r) p[sys.particle_of[r]] = std::max(0.0, sys.x[r]);

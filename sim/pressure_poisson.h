@@ -53,7 +53,7 @@ struct PpeSystem {
   std::vector<int> particle_of;  // row -> particle
   std::vector<char> surface;     // particle is on the free surface (Eq. 11)
   Eigen::VectorXd p_surface;     // Dirichlet value of each surface particle (0 elsewhere)
-  std::vector<Eigen::Triplet<double>> triplets;
+  std::vector<int> row_start;    // offsets of A's rows (= its columns: A is symmetric)
   Eigen::SparseMatrix<double> A;
   Eigen::VectorXd b, x;
 };

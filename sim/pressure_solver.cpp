@@ -1,7 +1,10 @@
 #include "pressure_solver.h"
 
+#include "amg_preconditioner.h"
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
+#include <algorithm>
 #include <stdexcept>
 
 namespace slosh {
@@ -46,10 +49,61 @@ class CgSolver final : public PressureSolver {
       cg_;
 };
 
+// CG preconditioned by one smoothed-aggregation V-cycle (amg_preconditioner.h). The hierarchy is
+// built for every rebuild-th matrix; in between only the finest level takes the new matrix, the
+// rows of P following their particles (set_unknowns).
+class AmgSolver final : public PressureSolver {
+ public:
+  AmgSolver(double tolerance, int rebuild) : tolerance_(tolerance), rebuild_(std::max(1, rebuild)) {}
+  void set_unknowns(const std::vector<int>& particle_of) override { next_ = particle_of; }
+  void solve(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b,
+             Eigen::VectorXd& x) override {
+    if (!A.isCompressed()) throw std::runtime_error("AMG: the matrix must be compressed");
+    // symmetric: the column-major arrays are the rows
+    const CsrView view{static_cast<int>(A.rows()), A.outerIndexPtr(), A.innerIndexPtr(),
+                       A.valuePtr()};
+    const bool known_rows = static_cast<Eigen::Index>(next_.size()) == A.rows();
+    if (since_setup_ == 0 || since_setup_ >= rebuild_ || !known_rows) {
+      amg_.setup(view);
+      since_setup_ = 0;
+    } else {
+      // the rows of this matrix in the last one, by particle
+      int top = 0;
+      for (int i : current_) top = std::max(top, i + 1);
+      for (int i : next_) top = std::max(top, i + 1);
+      row_of_.assign(static_cast<std::size_t>(top), -1);
+      for (std::size_t r = 0; r < current_.size(); ++r) row_of_[current_[r]] = static_cast<int>(r);
+      previous_.resize(next_.size());
+      for (std::size_t r = 0; r < next_.size(); ++r) previous_[r] = row_of_[next_[r]];
+      amg_.reset_finest(view, &previous_);
+    }
+    ++since_setup_;
+    current_ = known_rows ? next_ : std::vector<int>();
+    const int max_iterations = std::max(1000, static_cast<int>(A.rows()));
+    const PcgResult res = amg_pcg(view, amg_, b, x, tolerance_, max_iterations);
+    iterations_ = res.iterations;
+    if (!res.converged)
+      throw std::runtime_error("AMG-CG did not converge: residual " +
+                               std::to_string(res.relative_residual) + " after " +
+                               std::to_string(res.iterations) + " iterations");
+  }
+  std::string name() const override { return "amg"; }
+  int levels() const override { return amg_.levels(); }
+
+ private:
+  double tolerance_;
+  int rebuild_;
+  int since_setup_ = 0;
+  AmgPreconditioner amg_;
+  std::vector<int> next_, current_;  // the particle of each row: next matrix, last matrix
+  std::vector<int> row_of_, previous_;
+};
+
 }  // namespace
 
 std::unique_ptr<PressureSolver> make_pressure_solver(PressureSolverKind kind, double cg_tolerance,
-                                                     IcOrdering ordering) {
+                                                     IcOrdering ordering, int amg_rebuild) {
+  if (kind == PressureSolverKind::Amg) return std::make_unique<AmgSolver>(cg_tolerance, amg_rebuild);
   if (kind == PressureSolverKind::Cg) {
     if (ordering == IcOrdering::Amd)
       return std::make_unique<CgSolver<Eigen::AMDOrdering<int>>>(cg_tolerance);

@@ -28,7 +28,7 @@ struct SolidDesc {
 
 enum class TurbulenceModel { Laminar, Smagorinsky };
 enum class PressureSource { Density, Mixed };  // Eq. 8 | Eq. 34
-enum class PressureSolverKind { Cholmod, Cg };
+enum class PressureSolverKind { Cholmod, Cg, Amg };
 
 struct SceneDesc {
   std::string name = "scene";
@@ -79,7 +79,9 @@ struct SceneDesc {
   bool gradient_correction = true;
   // in l0: p = 0 lies this far outside the surface particles' centres (0: on them, Eq. 11)
   double surface_offset = 0.5;
-  PressureSolverKind pressure_solver = PressureSolverKind::Cg;  // ICCG: 1.5-3x faster here (BENCHMARKS.md)
+  // AMG-CG: its iterations hardly grow with the resolution, ICCG's double when l0 halves
+  // (BENCHMARKS.md, ppe-bench)
+  PressureSolverKind pressure_solver = PressureSolverKind::Amg;
   // at 1e-8 the tip's range at a fixed 1e-4 s lay 7 % off 1e-9 and 1e-10; at the adaptive step
   // 1e-9 to 1e-11 and CHOLMOD agree within 3 % (VALIDATION.md 'cg-tolerance')
   double cg_tolerance = 1e-10;

@@ -18,7 +18,7 @@ function(slosh_test_folder folder)
   gtest_discover_tests(${target} PROPERTIES LABELS ${folder} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-slosh_test_folder(unit slosh::sim)
+slosh_test_folder(unit slosh::sim OpenMP::OpenMP_CXX)
 slosh_test_folder(physics slosh_app_lib OpenMP::OpenMP_CXX)
 slosh_test_folder(validation slosh_app_lib)
 slosh_test_folder(app slosh_app_lib)

@@ -82,7 +82,7 @@ TEST_F(Loader, DefaultsFilledAndConsistentWithSceneDesc) {
   EXPECT_DOUBLE_EQ(r["turbulence"]["filter_width"].get<double>(), 1.0);
   EXPECT_EQ(r["pressure"]["source"], "density");
   EXPECT_DOUBLE_EQ(r["pressure"]["gamma"].get<double>(), 0.01);
-  EXPECT_EQ(r["pressure"]["solver"], "cg");
+  EXPECT_EQ(r["pressure"]["solver"], "amg");
   EXPECT_DOUBLE_EQ(r["pressure"]["cg_tolerance"].get<double>(), 1e-10);
   EXPECT_DOUBLE_EQ(r["collision"]["distance"].get<double>(), 0.5);
   EXPECT_DOUBLE_EQ(r["collision"]["restitution"].get<double>(), 0.2);
@@ -181,6 +181,11 @@ TEST_F(Loader, MotionWaveAndEnums) {
   EXPECT_EQ(d.pressure_solver, slosh::PressureSolverKind::Cg);
   ASSERT_TRUE(d.pressure_relaxation_time.has_value());
   EXPECT_EQ(*d.pressure_relaxation_time, 0.004);
+  for (const auto& [name, kind] :
+       {std::pair{"amg", slosh::PressureSolverKind::Amg}, {"cholmod", slosh::PressureSolverKind::Cholmod}}) {
+    doc["pressure"] = {{"solver", name}};
+    EXPECT_EQ(load_scene(write("s.json", doc)).desc.pressure_solver, kind) << name;
+  }
 }
 
 TEST_F(Loader, ExtendsChainOverridesRecursivelyAndReplacesLists) {
