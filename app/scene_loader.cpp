@@ -245,6 +245,11 @@ std::vector<KeySpec> make_schema() {
       "mass-proportional velocity damping of the solid (structural damping; the coupling needs "
       "none; 0 = none)")
       .lo = ge(0);
+  add("solids[].integrator", KeyType::String,
+      sd.integrator == SolidIntegrator::Implicit ? "implicit" : "explicit", "",
+      "time integration over a fluid step: \"implicit\" (one generalized-alpha step, Newton) or "
+      "\"explicit\" (symplectic-Euler sub-steps at the P-wave stability limit)")
+      .choices = {"implicit", "explicit"};
 
   add("turbulence", KeyType::Section, json::object(), "", "sub-particle-scale turbulence (LES)");
   add("turbulence.model", KeyType::String,
@@ -1029,6 +1034,8 @@ SceneDesc to_scene_desc(const json& r) {
     if (!s["break_strain"].is_null()) sd.break_strain = s["break_strain"].get<double>();
     sd.spacing_ratio = s["spacing_ratio"];
     sd.damping = s["damping"];
+    sd.integrator =
+        s["integrator"] == "explicit" ? SolidIntegrator::Explicit : SolidIntegrator::Implicit;
     d.solids.push_back(sd);
   }
 

@@ -167,6 +167,7 @@ ElasticSolid::ElasticSolid(const SolidDesc& desc, double spacing, const SolidOpt
   F_.assign(static_cast<std::size_t>(N), Eigen::Matrix2d::Identity());
   P_.assign(static_cast<std::size_t>(N), Eigen::Matrix2d::Zero());
   acc_.setZero(2, n_);
+  an_.setZero(2, n_);
   pieces_.distance = std::min(dx_, dy_);
   pieces_.stiffness = desc.youngs_modulus;  // N/m per m of depth
   pieces_.damping = 2 * opt_.contact_damping_ratio * std::sqrt(pieces_.stiffness * mass_ / 2);
@@ -459,9 +460,18 @@ void ElasticSolid::elastic_acceleration(Eigen::Matrix2Xd& acc) const {
 
 int ElasticSolid::advance(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matrix2Xd* v_avg) {
   if (!(dt > 0)) return 0;
-  const bool has_ext = a_ext.cols() != 0;
-  if (has_ext && a_ext.cols() != n_)
+  if (a_ext.cols() != 0 && a_ext.cols() != n_)
     throw std::invalid_argument("ElasticSolid::advance: a_ext must be 2 x size()");
+  // pieces in contact have no tangent here: a broken solid goes on in explicit sub-steps
+  if (desc_.integrator == SolidIntegrator::Implicit && broken_total_ == 0)
+    return advance_implicit(dt, a_ext, v_avg);
+  has_acc_ = false;  // an implicit step after these sub-steps starts from the equation of motion
+  return advance_explicit(dt, a_ext, v_avg);
+}
+
+int ElasticSolid::advance_explicit(double dt, const Eigen::Matrix2Xd& a_ext,
+                                   Eigen::Matrix2Xd* v_avg) {
+  const bool has_ext = a_ext.cols() != 0;
   const int steps = std::max(1, static_cast<int>(std::ceil(dt / stable_dt() - 1e-9)));
   const double h = dt / steps;
   const double damp = 1.0 / (1.0 + opt_.damping * h);
@@ -560,6 +570,7 @@ int ElasticSolid::update_bonds() {
   }
   if (broke == 0) return 0;
   broken_total_ += broke;
+  pattern_.reset();  // the tangent's bonds are gone
   // compact the CSR rows in place (no allocation)
   std::size_t out = 0;
   int start = 0;
@@ -597,6 +608,7 @@ int ElasticSolid::update_bonds() {
 void ElasticSolid::set_positions(const Eigen::Matrix2Xd& x) {
   if (x.cols() != n_) throw std::invalid_argument("ElasticSolid::set_positions: 2 x size() expected");
   x_.leftCols(n_) = x;
+  has_acc_ = false;
   update_ghosts();
 }
 
@@ -612,11 +624,13 @@ void ElasticSolid::update_ghosts() {
 void ElasticSolid::set_velocities(const Eigen::Matrix2Xd& v) {
   if (v.cols() != n_) throw std::invalid_argument("ElasticSolid::set_velocities: 2 x size() expected");
   v_.leftCols(n_) = v;
+  has_acc_ = false;
 }
 
 void ElasticSolid::transform_rigidly(const Eigen::Matrix2d& R, const Eigen::Vector2d& t) {
   x_ = (R * x_).colwise() + t;
   v_ = R * v_;
+  an_ = R * an_;
   clamp_R_ = R * clamp_R_;
   clamp_t_ = R * clamp_t_ + t;
   update_ghosts();
@@ -727,11 +741,15 @@ void ElasticSolid::state_fields(Self& self, Archive& a) {
   a(self.opt_, self.x_, self.v_, self.row_, self.col_, self.gw_, self.gc_, self.mir_, self.gm_,
     self.xr_, self.hc_, self.fa_, self.sumg_, self.w_, self.r0_, self.ls_, self.weak_, self.L_,
     self.clamp_R_, self.clamp_t_, self.broken_all_, self.broken_free_, self.broken_total_,
-    self.flag_, self.wall_contacts_, self.piece_contacts_);
+    self.flag_, self.wall_contacts_, self.piece_contacts_, self.an_, self.has_acc_,
+    self.newton_iterations_, self.factorizations_, self.fallbacks_);
   a(self.walls_.enabled, self.walls_.lo, self.walls_.hi, self.walls_.gap, self.walls_.restitution);
 }
 
 void ElasticSolid::save_state(StateWriter& w) const { state_fields(*this, w); }
-void ElasticSolid::load_state(StateReader& r) { state_fields(*this, r); }
+void ElasticSolid::load_state(StateReader& r) {
+  state_fields(*this, r);
+  pattern_.reset();
+}
 
 }  // namespace slosh

@@ -1,5 +1,5 @@
 // Elastic solid of particles (the baffle), standalone: total-Lagrangian SPH with corrected kernel
-// gradients, plane strain, explicit sub-stepping, bond breaking. SI units, tank frame, 2D (forces
+// gradients, plane strain, implicit steps or explicit sub-steps, bond breaking. SI units, tank frame, 2D (forces
 // and masses per metre of depth).
 //
 // Model (objective; replaces the paper's pairwise Eqs. 17-22, whose shear term Eq. 18 uses the raw
@@ -24,8 +24,13 @@
 //   for any quadratic field and so does not stiffen bending):
 //     f_i += alpha E V^2 W_ij / |X_ij|^2 (x_ij - (F_i + F_j)/2 X_ij),  x_ij = x_j - x_i.
 //   No artificial damping (options.damping = 0; the tests use it only to reach a static state).
-//   Time: symplectic Euler (paper Eqs. 23-24) in sub-steps h <= cfl * min(dx, dy) / c_p,
-//   c_p = sqrt((lambda + 2 mu) / rho), the P-wave speed (250 m/s for the baffle, nu = 0.49).
+//   Time (SolidDesc::integrator): Implicit (default): one generalized-alpha step over the whole
+//   dt (Chung & Hulbert 1993, rho_inf = 0.8), Newton iterations on the tangent (elastic
+//   sum_i V B_i^T (dP/dF)_i B_i, hourglass, weak-pair springs, ghosts by the chain rule) with a
+//   sparse LDL^T of its symmetric part; solid_implicit.cpp. Explicit: symplectic Euler (paper
+//   Eqs. 23-24) in sub-steps h <= cfl * min(dx, dy) / c_p, c_p = sqrt((lambda + 2 mu) / rho),
+//   the P-wave speed (250 m/s for the baffle, nu = 0.49). A broken solid (contact of its pieces)
+//   and a step that ends past a wall face take the explicit sub-steps.
 // Lattice: n particles across a side of length W sit at pitch W / sqrt(n^2 - 1) about its
 //   centre, so sum V y^2 = W^3/12 per unit length (the section's exact second moment; cell centres
 //   at pitch W/n give 1 - 1/n^2 of it, -6 % with 4 particles across); volume and mass are exact.
@@ -46,7 +51,7 @@
 //   than the spacing (linear spring-dashpot, stiffness E; solid_self_contact.h), so that pieces do
 //   not pass through each other.
 // Walls: optional hard contact of the free particles with the tank's inner faces after every
-//   sub-step (solid_wall_contact.h), so that loose pieces cannot sink through the floor.
+//   explicit sub-step (solid_wall_contact.h), so that loose pieces cannot sink through the floor.
 // Accuracy (dry baffle 4 x 57.4 mm, E = 4 MPa, nu = 0.49; tests/physics/test_solid_physics.cpp):
 //   spacing 4/3 mm (3 across): f1 -0.1 %, static deflection -0.1 %; 1 mm (4 across): -0.5 %,
 //   +0.7 %; 2 mm (2 across) is rejected (f1 about +100 %): spacing_ratio <= 1/3 at l0 = 4 mm.
@@ -56,6 +61,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -97,6 +104,16 @@ struct SolidOptions {
   // Contact between particles without an intact bond (pieces of a broken solid,
   // solid_self_contact.h): damping ratio of a contacting pair (1 = critical: pieces do not bounce).
   double contact_damping_ratio = 1.0;
+  // Implicit step (solid_implicit.cpp): Newton ends when its update moves no particle by more
+  // than newton_tol * spacing; the factorised tangent is refreshed at the current iterate when an
+  // update is larger than refresh_ratio times the one before; after max_iterations without
+  // convergence the step is redone in explicit sub-steps.
+  // generalized-alpha (Chung & Hulbert 1993): spectral radius at dt -> infinity, 1 = trapezoidal
+  // rule (no numerical damping), < 1 damps the modes the step does not resolve
+  double rho_inf = 0.8;
+  double newton_tol = 1e-8;
+  double refresh_ratio = 0.25;
+  int max_iterations = 12;
 };
 
 class ElasticSolid {
@@ -150,11 +167,26 @@ class ElasticSolid {
   // acc is resized to 2 x size().
   void elastic_acceleration(Eigen::Matrix2Xd& acc) const;
 
-  // Advances by dt (s) in n = ceil(dt / stable_dt()) equal sub-steps of symplectic Euler under the
-  // external acceleration a_ext (2 x size(), m/s^2, held constant; 0 columns = none). Bonds are
-  // checked after every sub-step when break_strain is set. If v_avg is given it receives the
-  // time-averaged velocity over dt, (x(t + dt) - x(t)) / dt, 2 x size(). Returns n.
+  // Advances by dt (s) under the external acceleration a_ext (2 x size(), m/s^2, held constant;
+  // 0 columns = none). SolidIntegrator::Implicit (the description's integrator, while no bond has
+  // broken): one trapezoidal-rule step (solid_implicit.cpp), then the wall contact and the bond
+  // check. Explicit, or once a bond has broken: n = ceil(dt / stable_dt()) equal sub-steps of
+  // symplectic Euler, bonds checked and walls applied after each. If v_avg is given it receives the
+  // time-averaged velocity over dt, (x(t + dt) - x(t)) / dt, 2 x size(). Returns the sub-steps
+  // (1 for an implicit step).
   int advance(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matrix2Xd* v_avg = nullptr);
+  SolidIntegrator integrator() const { return desc_.integrator; }
+  void set_integrator(SolidIntegrator i) { desc_.integrator = i; }
+  long newton_iterations() const { return newton_iterations_; }  // implicit steps' updates so far
+  long tangent_factorizations() const { return factorizations_; }
+  // implicit steps whose Newton iteration did not converge, redone in sub-steps (a step that
+  // ends with a particle past a wall face is redone in sub-steps too, not counted here)
+  long implicit_fallbacks() const { return fallbacks_; }
+  // df/dx (1/s^2 times mass: N/m per m of depth) of the elastic, hourglass and weak-pair forces
+  // on the free particles at the current positions, 2 size() x 2 size(), unknowns (x_0, y_0,
+  // x_1, ...); clamp ghosts enter by the chain rule. The implicit step's tangent is
+  // 1/(beta dt^2) I - this / mass.
+  Eigen::SparseMatrix<double> force_jacobian() const;
 
   // Breaks every bond whose strain >= break_strain (no-op if unset); returns how many broke now.
   int update_bonds();
@@ -186,6 +218,15 @@ class ElasticSolid {
   double elastic_energy() const;
 
  private:
+  int advance_explicit(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matrix2Xd* v_avg);
+  int advance_implicit(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matrix2Xd* v_avg);
+  // the terms of df/dx at positions x (all particles) as 2x2 blocks sink(row, col, block,
+  // constant) on free particles, constant: the block does not depend on x (hourglass; skipped
+  // unless with_constant); the calls and their order depend on the bonds only, not on x
+  template <class Sink>
+  void force_jacobian_blocks(const Eigen::Matrix2Xd& x, Sink&& sink, bool with_constant = true) const;
+  Eigen::Matrix<double, 4, 4> stress_tangent(const Eigen::Matrix2d& F) const;  // dP/dF
+  bool factorize_tangent(const Eigen::Matrix2Xd& x, double coef);  // false: singular
   void build_bonds();
   void update_correction();  // L_i, weak flags, gradient weights G_ij
   void build_mirror();
@@ -237,6 +278,25 @@ class ElasticSolid {
   SolidSelfContact pieces_;
   SelfContactWork pieces_work_;
   long piece_contacts_ = 0;
+
+  // implicit step: the sparsity pattern of the tangent (fixed while no bond breaks; immutable, so
+  // copies of the solid share it) and its factorisation (workspace: refactorised at the start of
+  // every step, so a copy starts empty and a checkpoint holds none)
+  struct TangentPattern;
+  struct TangentFactor;
+  struct TangentWork {
+    TangentWork();
+    ~TangentWork();
+    TangentWork(const TangentWork&);
+    TangentWork& operator=(const TangentWork&);
+    std::unique_ptr<TangentFactor> factor;
+  };
+  std::shared_ptr<const TangentPattern> pattern_;
+  TangentWork tangent_;
+  long newton_iterations_ = 0, factorizations_ = 0, fallbacks_ = 0;
+  Eigen::Matrix2Xd xn_, vn_, xc_, vc_;
+  Eigen::Matrix2Xd an_;   // the implicit step's acceleration a_n, 2 x size()
+  bool has_acc_ = false;  // an_ holds it (false: from the equation of motion at the next step)
 
   // workspace (no allocation per sub-step)
   mutable std::vector<Eigen::Matrix2d> F_, P_;

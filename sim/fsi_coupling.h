@@ -6,7 +6,8 @@
 //
 // One fluid step n -> n+1 (Simulation::Impl::step):
 //   predict (with the fluid's explicit stage, before the PPE): a copy of the solid advances by dt
-//     (explicit sub-steps) under its elastic forces, gravity and the tank's fictitious forces; the
+//     (one implicit step or explicit sub-steps, SolidDesc::integrator; elastic_solid.h) under its
+//     elastic forces, gravity and the tank's fictitious forces; the
 //     markers take the predicted positions x*_m and v*_m = (x*_m - x^n_m) / dt, as a fluid
 //     particle takes r* = r^n + dt v*;
 //   pressure: the PPE treats the markers as fluid at x*_m (the mixed source with v*_m);
@@ -39,9 +40,10 @@
 // which does not hold up a loose piece denser than the fluid.
 // So the PPE sees the markers where the solid goes in this step, up to the solid's response to
 // this step's pressure (dt^2/2 grad p / rho_s, 0.42 of what a fluid particle of the marker would
-// get: an under-correction, like a wall's), and the pressure enters the solid smoothly over its
-// sub-steps (an impulsive kick each step, tried first, rings the stiff axial and thickness modes
-// to m/s against the clamp). Cost: two solid advances per fluid step.
+// get: an under-correction, like a wall's; the implicit step gives about the same, 0.46 dt^2 of
+// the load for rho_inf = 0.8), and the pressure is held over the step, not applied as an impulse
+// (an impulsive kick each step, tried first, rings the stiff axial and thickness modes to m/s
+// against the clamp). Cost: two solid advances per fluid step.
 //
 // Why not the earlier staggered scheme (PPE at markers moved with the solid's step-averaged
 // velocity, then the solid advanced under the pressure): measured on scenes/baffle_laminar.json
@@ -82,7 +84,7 @@ class SolidCoupling {
   // Marker positions and velocities from the solid's current state (x = sum phi x_k,
   // v = sum phi v_k); used at set-up.
   void place_markers(ParticleState& s) const;
-  // Predictor: advances a copy of the solid by dt (sub-stepped) under its elastic forces, gravity
+  // Predictor: advances a copy of the solid by dt (elastic_solid.h) under its elastic forces, gravity
   // and the tank's fictitious forces at time t; puts the markers at the predicted positions in s.x
   // and their displacement rate in v_star. The solid itself stays at r^n. Returns the sub-steps.
   int predict(double t, double dt, const TankMotion& motion, ParticleState& s,

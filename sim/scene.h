@@ -15,6 +15,11 @@ struct Rect {
 
 enum class Side { Bottom, Top, Left, Right };
 
+// Time integration of an elastic solid over one fluid step (elastic_solid.h): Implicit = one
+// generalized-alpha step solved by Newton's method (solid_implicit.cpp); Explicit =
+// symplectic-Euler sub-steps at the P-wave stability limit.
+enum class SolidIntegrator { Implicit, Explicit };
+
 struct SolidDesc {
   Rect rect;
   double density = 1100.0;         // kg/m^3
@@ -24,6 +29,7 @@ struct SolidDesc {
   std::optional<double> break_strain;  // (l - l0)/l0 at which a bond breaks; none = unbreakable
   double spacing_ratio = 0.25;     // solid particle spacing / l0 (finer than the fluid's)
   double damping = 0.0;            // 1/s, mass-proportional velocity damping of the solid
+  SolidIntegrator integrator = SolidIntegrator::Implicit;
 };
 
 enum class TurbulenceModel { Laminar, Smagorinsky };

@@ -1,11 +1,13 @@
 // Physics of the elastic solid alone (VALIDATION.md 4, 5, 7): short dynamic runs against beam
-// theory. Each test prints its measured value next to the analytic reference.
+// theory, each with both time integrators (SolidIntegrator). Each test prints its measured value
+// next to the analytic reference.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "elastic_solid.h"
@@ -15,6 +17,17 @@ namespace slosh {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+
+const auto kIntegrators = ::testing::Values(SolidIntegrator::Implicit, SolidIntegrator::Explicit);
+
+std::string integrator_name(SolidIntegrator i) {
+  return i == SolidIntegrator::Implicit ? "implicit" : "explicit";
+}
+
+SolidDesc with_integrator(SolidDesc d, SolidIntegrator i) {
+  d.integrator = i;
+  return d;
+}
 
 // the baffle of DESIGN.md / VALIDATION.md: 4 mm x 57.4 mm, clamped at the bottom
 // first cantilever mode shape, s from the clamp, kL = 1.8751
@@ -77,12 +90,13 @@ struct VibrationCase {
   double E, ratio, f_ref;
 };
 
-class BaffleVibration : public ::testing::TestWithParam<VibrationCase> {};
+class BaffleVibration
+    : public ::testing::TestWithParam<std::tuple<VibrationCase, SolidIntegrator>> {};
 
 // VALIDATION 4: free vibration of the dry baffle, first bending mode, within 5 %.
 TEST_P(BaffleVibration, FirstModeFrequencyMatchesPlaneStrainBeam) {
-  const VibrationCase c = GetParam();
-  const SolidDesc d = paper_baffle(c.E);
+  const VibrationCase c = std::get<0>(GetParam());
+  const SolidDesc d = with_integrator(paper_baffle(c.E), std::get<1>(GetParam()));
   const double L = d.rect.max.y() - d.rect.min.y(), t = d.rect.max.x() - d.rect.min.x();
   const double f_beam = beam_f1(c.E, d.poisson_ratio, d.density, L, t);
   EXPECT_NEAR(f_beam, c.f_ref, 0.01);  // the VALIDATION.md number is the beam formula's
@@ -96,31 +110,33 @@ TEST_P(BaffleVibration, FirstModeFrequencyMatchesPlaneStrainBeam) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Resolutions, BaffleVibration,
-                         ::testing::Values(VibrationCase{4.0e6, 0.25, 13.57},
-                                           VibrationCase{6.0e6, 0.25, 16.62},
-                                           VibrationCase{4.0e6, 1.0 / 3, 13.57},
-                                           VibrationCase{6.0e6, 1.0 / 3, 16.62}),
-                         [](const ::testing::TestParamInfo<VibrationCase>& pi) {
-                           return "E" + std::to_string(static_cast<int>(pi.param.E / 1e6)) +
-                                  "MPa_across" +
-                                  std::to_string(static_cast<int>(std::lround(1.0 / pi.param.ratio)));
+                         ::testing::Combine(::testing::Values(VibrationCase{4.0e6, 0.25, 13.57},
+                                                              VibrationCase{6.0e6, 0.25, 16.62},
+                                                              VibrationCase{4.0e6, 1.0 / 3, 13.57},
+                                                              VibrationCase{6.0e6, 1.0 / 3, 16.62}),
+                                            kIntegrators),
+                         [](const auto& pi) {
+                           const VibrationCase& c = std::get<0>(pi.param);
+                           return "E" + std::to_string(static_cast<int>(c.E / 1e6)) + "MPa_across" +
+                                  std::to_string(static_cast<int>(std::lround(1.0 / c.ratio))) +
+                                  "_" + integrator_name(std::get<1>(pi.param));
                          });
 
 // VALIDATION 5: static deflection under a uniform pressure difference, 4.83 mm per 100 Pa.
 // The load dp on the left face is applied as the equivalent uniform body acceleration
 // dp / (rho t) (same resultant and same distribution along the beam); mass-proportional damping
 // near critical for the first mode brings the baffle to rest.
-class BaffleStatics : public ::testing::TestWithParam<double> {};
+class BaffleStatics : public ::testing::TestWithParam<std::tuple<double, SolidIntegrator>> {};
 
 TEST_P(BaffleStatics, DeflectionUnderUniformPressure) {
-  const SolidDesc d = paper_baffle(4.0e6);
+  const SolidDesc d = with_integrator(paper_baffle(4.0e6), std::get<1>(GetParam()));
   const double L = d.rect.max.y() - d.rect.min.y(), t = d.rect.max.x() - d.rect.min.x();
   const double nu = d.poisson_ratio;
   const double dp = 10.0;  // Pa: small load (linear regime)
   const double D = d.youngs_modulus * t * t * t / (12 * (1 - nu * nu));
   const double delta_ref = dp * std::pow(L, 4) / (8 * D);
   EXPECT_NEAR(delta_ref / dp * 100, 4.83e-3, 0.01e-3);
-  ElasticSolid solid(d, GetParam() * 0.004);
+  ElasticSolid solid(d, std::get<0>(GetParam()) * 0.004);
   const double omega1 = 2 * kPi * beam_f1(d.youngs_modulus, nu, d.density, L, t);
   solid.set_damping(1.4 * omega1);  // zeta ~ 0.7 for mode 1
   Eigen::Matrix2Xd a = Eigen::Matrix2Xd::Zero(2, solid.size());
@@ -140,14 +156,20 @@ TEST_P(BaffleStatics, DeflectionUnderUniformPressure) {
   EXPECT_NEAR(delta, delta_ref, 0.05 * delta_ref);
 }
 
-INSTANTIATE_TEST_SUITE_P(SpacingRatios, BaffleStatics, ::testing::Values(0.25, 1.0 / 3),
-                         [](const ::testing::TestParamInfo<double>& pi) {
-                           return "across" + std::to_string(static_cast<int>(std::lround(1.0 / pi.param)));
+INSTANTIATE_TEST_SUITE_P(SpacingRatios, BaffleStatics,
+                         ::testing::Combine(::testing::Values(0.25, 1.0 / 3), kIntegrators),
+                         [](const auto& pi) {
+                           return "across" +
+                                  std::to_string(static_cast<int>(std::lround(1.0 / std::get<0>(pi.param)))) +
+                                  "_" + integrator_name(std::get<1>(pi.param));
                          });
 
 // VALIDATION 7: oscillating plate of Gray, Monaghan & Swift (2001), period 0.2541 s within 3 %.
-TEST(SolidDynamics, GrayMonaghanSwiftOscillatingPlate) {
+class SolidDynamics : public ::testing::TestWithParam<SolidIntegrator> {};
+
+TEST_P(SolidDynamics, GrayMonaghanSwiftOscillatingPlate) {
   SolidDesc d;
+  d.integrator = GetParam();
   const double L = 0.2, H = 0.02;
   d.rect.min = {0.0, -H / 2};
   d.rect.max = {L, H / 2};
@@ -178,8 +200,10 @@ TEST(SolidDynamics, GrayMonaghanSwiftOscillatingPlate) {
 // (within the bottom two particle rows, where the bending moment is largest), then collapses
 // without blowing up: kinetic + elastic energy never exceed the work the load has done on it
 // (breaking only removes energy; 2 % allowed for the time discretisation and hourglass term).
-TEST(SolidDamage, SoftBaffleBreaksAtTheClampAndStaysBounded) {
-  SolidDesc d = paper_baffle(5.0e5);
+class SolidDamage : public ::testing::TestWithParam<SolidIntegrator> {};
+
+TEST_P(SolidDamage, SoftBaffleBreaksAtTheClampAndStaysBounded) {
+  SolidDesc d = with_integrator(paper_baffle(5.0e5), GetParam());
   d.break_strain = 0.05;
   ElasticSolid solid(d, 0.25 * 0.004);
   const double t = d.rect.max.x() - d.rect.min.x();
@@ -215,6 +239,60 @@ TEST(SolidDamage, SoftBaffleBreaksAtTheClampAndStaysBounded) {
   EXPECT_LE(first_row, 1);
   EXPECT_GT(solid.broken_bonds(), 10);
   EXPECT_LT(worst, 1.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, SolidDynamics, kIntegrators,
+                         [](const auto& pi) { return integrator_name(pi.param); });
+INSTANTIATE_TEST_SUITE_P(Integrators, SolidDamage, kIntegrators,
+                         [](const auto& pi) { return integrator_name(pi.param); });
+
+// Numerical damping of the implicit step (generalized-alpha, rho_inf = SolidOptions::rho_inf):
+// the dry baffle (4 across) vibrates freely in its first mode, advanced in steps of dt; the log
+// decrement per period comes from the tip's peaks (parabola through the largest samples) over
+// ten periods. The explicit sub-steps (symplectic) are the reference without decay.
+double amplitude_loss_per_period(SolidIntegrator integrator, double dt) {
+  const SolidDesc d = with_integrator(paper_baffle(4.0e6), integrator);
+  const double L = d.rect.max.y() - d.rect.min.y(), t = d.rect.max.x() - d.rect.min.x();
+  ElasticSolid solid(d, 0.001);
+  const double f1 = beam_f1(d.youngs_modulus, d.poisson_ratio, d.density, L, t);
+  Eigen::Matrix2Xd v = Eigen::Matrix2Xd::Zero(2, solid.size());
+  for (Eigen::Index i = 0; i < solid.size(); ++i) {
+    const double s = solid.x0()(1, i) - d.rect.min.y();
+    v(0, i) = 0.05 * mode_shape(s, L) / mode_shape(L, L);
+  }
+  solid.set_velocities(v);
+  const double tip0 = solid.tip_rest_position().x();
+  const int n = static_cast<int>(std::ceil(10.5 / (f1 * dt)));
+  std::vector<double> y{0};
+  const Eigen::Matrix2Xd none;
+  for (int k = 1; k <= n; ++k) {
+    solid.advance(dt, none);
+    y.push_back(solid.tip_position().x() - tip0);
+  }
+  std::vector<double> peaks;  // positive maxima, refined by a parabola through three samples
+  for (std::size_t k = 1; k + 1 < y.size(); ++k)
+    if (y[k] > 0 && y[k] >= y[k - 1] && y[k] > y[k + 1]) {
+      const double a = 0.5 * (y[k - 1] + y[k + 1]) - y[k], b = 0.5 * (y[k + 1] - y[k - 1]);
+      peaks.push_back(y[k] - b * b / (4 * a));
+    }
+  EXPECT_GE(peaks.size(), 10u);
+  if (peaks.size() < 2) return 1;
+  const double periods = static_cast<double>(peaks.size() - 1);
+  const double delta = std::log(peaks.front() / peaks.back()) / periods;  // log decrement
+  return 1 - std::exp(-delta);
+}
+
+TEST(SolidImplicit, NumericalDampingOfTheFirstModeIsSmall) {
+  const double reference = amplitude_loss_per_period(SolidIntegrator::Explicit, 1e-3);
+  std::printf("[damping] explicit sub-steps: amplitude loss %.3f %% per period\n", 100 * reference);
+  for (double dt : {0.5e-3, 1e-3, 2e-3}) {
+    const double loss = amplitude_loss_per_period(SolidIntegrator::Implicit, dt);
+    std::printf("[damping] implicit, dt = %.1f ms: amplitude loss %.3f %% per period\n", dt * 1e3,
+                100 * loss);
+    if (dt <= 1e-3) EXPECT_LT(loss, 0.01);
+    EXPECT_GT(loss, -0.002);  // no growth
+  }
+  EXPECT_LT(std::abs(reference), 0.002);
 }
 
 }  // namespace

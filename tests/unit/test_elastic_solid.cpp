@@ -170,8 +170,10 @@ TEST(ElasticSolid, StableDtScalesWithSpacing) {
   EXPECT_NEAR(coarse.stable_dt() / fine.stable_dt(), 2.0, 0.02);
   EXPECT_NEAR(coarse.stable_dt(), coarse.options().cfl * std::min(coarse.dx(), coarse.dy()) / cp,
               1e-15);
-  // advance() sub-steps at most stable_dt() and returns the time-averaged velocity
-  ElasticSolid s(d, 0.001);
+  // explicit advance() sub-steps at most stable_dt() and returns the time-averaged velocity
+  SolidDesc de = d;
+  de.integrator = SolidIntegrator::Explicit;
+  ElasticSolid s(de, 0.001);
   Eigen::Matrix2Xd a = Eigen::Matrix2Xd::Zero(2, s.size());
   a.row(0).setConstant(1.0);
   Eigen::Matrix2Xd vavg;
@@ -180,6 +182,11 @@ TEST(ElasticSolid, StableDtScalesWithSpacing) {
   const int n = s.advance(dt, a, &vavg);
   EXPECT_EQ(n, static_cast<int>(std::ceil(dt / s.stable_dt())));
   EXPECT_NEAR((vavg - (s.x() - x_start) / dt).norm(), 0.0, 1e-12);
+  EXPECT_GT(vavg.row(0).mean(), 0.0);
+  // the implicit step takes dt in one
+  ElasticSolid si(d, 0.001);
+  EXPECT_EQ(si.advance(dt, a, &vavg), 1);
+  EXPECT_NEAR((vavg - (si.x() - x_start) / dt).norm(), 0.0, 1e-12);
   EXPECT_GT(vavg.row(0).mean(), 0.0);
 }
 
@@ -215,8 +222,11 @@ TEST(ElasticSolid, UniformlyStretchedBarBreaksAtBreakStrain) {
 // VALIDATION 8, dynamic: a bar clamped at the left and pulled slowly at its right end (traction
 // ramp, damped) breaks when its most strained bond reaches 0.05; no bond breaks below it; after
 // breaking nothing blows up.
-TEST(ElasticSolid, PulledBarBreaksAtBreakStrainAndStaysFinite) {
+class PulledBar : public ::testing::TestWithParam<SolidIntegrator> {};
+
+TEST_P(PulledBar, BreaksAtBreakStrainAndStaysFinite) {
   SolidDesc d = paper_baffle();
+  d.integrator = GetParam();
   d.clamp = {Side::Left};
   d.rect.min = {0.0, 0.0};
   d.rect.max = {0.02, 0.004};
@@ -224,14 +234,16 @@ TEST(ElasticSolid, PulledBarBreaksAtBreakStrainAndStaysFinite) {
   d.break_strain = 0.05;
   ElasticSolid s(d, 0.001);
   s.set_damping(2000.0);
-  const double h = s.stable_dt();
+  // the explicit sub-step, or implicit steps of 20 of them
+  const double h = (GetParam() == SolidIntegrator::Implicit ? 20 : 1) * s.stable_dt();
+  const int per_step = static_cast<int>(std::lround(h / s.stable_dt()));
   Eigen::Matrix2Xd a = Eigen::Matrix2Xd::Zero(2, s.size());
   // traction on the right column; stress 0.05 * E' reached after ~ 0.1 s of ramp
   const double Ep = d.youngs_modulus / (1 - d.poisson_ratio * d.poisson_ratio);
   const double rate = 1.2 * 0.05 * Ep / 0.1;  // Pa/s
   double strain_at_break = -1, prev_max = 0;
   int steps = 0;
-  for (; steps < 200000 && strain_at_break < 0; ++steps) {
+  for (; steps < 200000 / per_step && strain_at_break < 0; ++steps) {
     const double traction = rate * steps * h;
     for (Eigen::Index i = 0; i < s.size(); ++i)
       if (s.x0()(0, i) > d.rect.max.x() - s.dx())
@@ -250,10 +262,10 @@ TEST(ElasticSolid, PulledBarBreaksAtBreakStrainAndStaysFinite) {
   EXPECT_NEAR(strain_at_break, 0.05, 0.02 * 0.05);
   EXPECT_LT(strain_at_break, 0.05);
   // keep pulling a little longer (the bar tears further), then release: nothing blows up
-  for (int k = 0; k < 2000; ++k) s.advance(h, a);
+  for (int k = 0; k < 2000 / per_step; ++k) s.advance(h, a);
   const int broken_then = s.broken_bonds();
   a.setZero();
-  for (int k = 0; k < 20000; ++k) s.advance(h, a);
+  for (int k = 0; k < 20000 / per_step; ++k) s.advance(h, a);
   std::printf("[break] %d bonds broken after pulling on, %d after release\n", broken_then,
               s.broken_bonds());
   EXPECT_TRUE(s.x().allFinite());
@@ -261,6 +273,12 @@ TEST(ElasticSolid, PulledBarBreaksAtBreakStrainAndStaysFinite) {
   EXPECT_LT(s.v().colwise().norm().maxCoeff(), 0.05 * s.wave_speed());
   EXPECT_GT(s.broken_per_particle().maxCoeff(), 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Integrators, PulledBar,
+                         ::testing::Values(SolidIntegrator::Implicit, SolidIntegrator::Explicit),
+                         [](const auto& pi) {
+                           return pi.param == SolidIntegrator::Implicit ? "implicit" : "explicit";
+                         });
 
 // advance() shares its sub-steps' loops between threads only from set_parallel_min() particles
 // on; the team must give bitwise one thread's result, through breaking, piece contact and walls.
@@ -272,9 +290,12 @@ TEST(ElasticSolid, SubStepsOnATeamAreBitwiseTheOneThreadSubSteps) {
   walls.hi = {0.609, 0.345};
   walls.gap = 2.5e-4;
   const int before = omp_get_max_threads();
-  auto run = [&](int threads, Eigen::Index parallel_min) {
+  auto run = [&](int threads, Eigen::Index parallel_min,
+                 SolidIntegrator integrator = SolidIntegrator::Explicit) {
     omp_set_num_threads(threads);
-    ElasticSolid s(d, 0.001);
+    SolidDesc di = d;
+    di.integrator = integrator;
+    ElasticSolid s(di, 0.001);
     s.set_wall_contact(walls);
     s.set_parallel_min(parallel_min);
     Eigen::Matrix2Xd a = Eigen::Matrix2Xd::Zero(2, s.size());
@@ -284,7 +305,15 @@ TEST(ElasticSolid, SubStepsOnATeamAreBitwiseTheOneThreadSubSteps) {
     return s;
   };
   const ElasticSolid one = run(1, 0), team = run(2, 0);
+  // implicit steps until the first break, then sub-steps: the same on any team
+  const ElasticSolid one_i = run(1, 0, SolidIntegrator::Implicit);
+  const ElasticSolid team_i = run(2, 0, SolidIntegrator::Implicit);
   omp_set_num_threads(before);
+  EXPECT_GT(one_i.broken_bonds(), 0);
+  EXPECT_GT(one_i.newton_iterations(), 0);
+  EXPECT_EQ(one_i.broken_bonds(), team_i.broken_bonds());
+  EXPECT_TRUE(one_i.x() == team_i.x());
+  EXPECT_TRUE(one_i.v() == team_i.v());
   std::printf("[team] %d bonds broken, %ld piece contacts, %ld wall contacts\n",
               one.broken_bonds(), one.piece_contacts(), one.wall_contacts());
   ASSERT_GT(one.broken_bonds(), 0) << "the test means to cover broken bonds too";
@@ -338,6 +367,56 @@ TEST(ElasticSolid, StateProblemNamesNonFiniteFastOrEscapedParticles) {
   const std::string out = solid_state_problem(s, 90.0);
   EXPECT_NE(out.find("past a tank wall"), std::string::npos) << out;
   EXPECT_NE(out.find("particle 5 "), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace slosh
+
+namespace slosh {
+namespace {
+
+// The implicit step's tangent (solid_implicit.cpp): force_jacobian() times a direction equals the
+// central difference of the forces along it, for both materials and clamp models, at a bent and
+// sheared state with a random perturbation (weak corner particles and their springs included).
+TEST(ElasticSolid, ForceJacobianMatchesFiniteDifferences) {
+  const SolidDesc d = paper_baffle();
+  for (SolidMaterial mat : {SolidMaterial::NeoHookean, SolidMaterial::StVenantKirchhoff})
+    for (auto clamp : {SolidOptions::ClampModel::Antisymmetric, SolidOptions::ClampModel::Fixed}) {
+      SolidOptions o;
+      o.material = mat;
+      o.clamp_model = clamp;
+      ElasticSolid s(d, 0.001, o);
+      const Eigen::Matrix2Xd X = s.x0();
+      Eigen::Matrix2Xd x = X;
+      std::srand(7);
+      for (Eigen::Index i = 0; i < s.size(); ++i) {
+        const double h = X(1, i) / 0.0574;
+        x(0, i) += 0.01 * h * h + 2e-5 * (std::rand() / double(RAND_MAX) - 0.5);
+        x(1, i) += 0.02 * (X(0, i) - 0.306) * h + 2e-5 * (std::rand() / double(RAND_MAX) - 0.5);
+      }
+      s.set_positions(x);
+      const Eigen::SparseMatrix<double> J = s.force_jacobian();
+      ASSERT_EQ(J.rows(), 2 * s.size());
+      Eigen::VectorXd dir(2 * s.size());
+      for (Eigen::Index k = 0; k < dir.size(); ++k) dir(k) = std::rand() / double(RAND_MAX) - 0.5;
+      const double eps = 1e-9;
+      Eigen::Matrix2Xd ap, am, xp = x, xm = x;
+      for (Eigen::Index i = 0; i < s.size(); ++i) {
+        xp.col(i) += eps * dir.segment<2>(2 * i);
+        xm.col(i) -= eps * dir.segment<2>(2 * i);
+      }
+      s.set_positions(xp);
+      s.elastic_acceleration(ap);
+      s.set_positions(xm);
+      s.elastic_acceleration(am);
+      const Eigen::Matrix2Xd fd = (ap - am) * (s.particle_mass() / (2 * eps));
+      const Eigen::VectorXd Jd = J * dir;
+      const Eigen::Map<const Eigen::VectorXd> fdv(fd.data(), fd.size());
+      const double err = (Jd - fdv).lpNorm<Eigen::Infinity>() / fdv.lpNorm<Eigen::Infinity>();
+      std::printf("[tangent] material %d clamp %d: |J d - finite difference| / |.| = %.1e\n",
+                  static_cast<int>(mat), static_cast<int>(clamp), err);
+      EXPECT_LT(err, 1e-5);
+    }
 }
 
 }  // namespace

@@ -1,0 +1,386 @@
+// Implicit time step of the elastic solid (ElasticSolid::advance_implicit; model in
+// elastic_solid.h): generalized-alpha (Chung & Hulbert 1993, J. Appl. Mech. 60:371) over the whole
+// step dt, with Newmark's update (Newmark 1959)
+//   x1 = x0 + dt v0 + dt^2 ((1/2 - beta) a0 + beta a1),   v1 = v0 + dt ((1 - gamma) a0 + gamma a1),
+//   (1 - am) a1 + am a0 = f(y)/m + b - c ((1 - af) v1 + af v0),   y = (1 - af) x1 + af x0,
+//   am = (2 rho - 1)/(rho + 1), af = rho/(rho + 1), gamma = 1/2 - am + af,
+//   beta = (1 - am + af)^2 / 4,
+// b the external acceleration held over the step, c the mass-proportional damping, a0 the
+// acceleration carried from the step before (from the equation of motion when there is none).
+// Second order, unconditionally stable; rho = rho_inf is the spectral radius for dt -> infinity:
+// 1 is the trapezoidal rule (no numerical damping), the default 0.8 damps the modes the step does
+// not resolve (axial and thickness modes, kHz) and leaves the baffle's bending modes alone
+// (first mode: 0.002 % amplitude per period at dt = 0.5-2 ms, tests/physics/test_solid_physics.cpp).
+// With rho_inf = 1 the stiff modes are not damped: each step's predictor was then off by 1e-4 m
+// and Newton needed 6-9 iterations (measured on the baffle).
+// The unknown is y; Newton's method on r(y) = (1 - am) a1 + am a0 - f(y)/m - b + c v_af with
+//   dr/dy = ((1 - am) / ((1 - af) beta dt^2) + c gamma / (beta dt)) I - (1/m) df/dy,
+//   df/dx = -sum_i V B_i^T (dP/dF)_i B_i   (elastic, B_i = dF_i/dx, F_i linear in x)
+//           + the hourglass term's constant matrix + the weak-pair springs' tangent,
+// clamp ghosts entering by the chain rule (x_g = T X_g + sign (x_m - T X_m)). The hourglass term is
+// not a potential force, so df/dx is not symmetric; the iteration uses a sparse LDL^T of the
+// symmetric part (AMD order, symbolic analysis once per bond set), refactorised at the start of
+// each step and again when an update is not below refresh_ratio times the one before. Newton then
+// converges linearly, by a factor 0.02-0.05 per update on the baffle (4-6 updates to 1e-8 spacing).
+#include <Eigen/Dense>
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "elastic_solid.h"
+
+namespace slosh {
+
+struct ElasticSolid::TangentPattern {
+  // the symmetric part of J, (J + J^T)/2, in a fill-reducing order (AMD, computed once)
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
+  Eigen::SparseMatrix<double> matrix;  // structure (values: scratch), permuted
+  // lower triangle only (what the LDL^T reads)
+  std::vector<double> constant;  // values of the x-independent blocks (hourglass)
+  // per entry of the x-dependent blocks, in call order: its value position k in the lower
+  // triangle, -1 - k on the diagonal
+  std::vector<int> pos;
+};
+
+struct ElasticSolid::TangentFactor {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt;
+  bool analysed = false;
+  Eigen::SparseMatrix<double> matrix;
+};
+
+ElasticSolid::TangentWork::TangentWork() : factor(std::make_unique<TangentFactor>()) {}
+ElasticSolid::TangentWork::~TangentWork() = default;
+ElasticSolid::TangentWork::TangentWork(const TangentWork&) : TangentWork() {}
+ElasticSolid::TangentWork& ElasticSolid::TangentWork::operator=(const TangentWork&) {
+  factor = std::make_unique<TangentFactor>();
+  return *this;
+}
+
+namespace {
+
+// dP/dF as a 4x4 matrix C((a,b), (c,d)), index 2a + b
+using Mat4 = Eigen::Matrix<double, 4, 4>;
+
+constexpr double kMinJ = 0.05;  // as in elastic_solid.cpp: the stress's guard on J
+
+}  // namespace
+
+Mat4 ElasticSolid::stress_tangent(const Eigen::Matrix2d& F) const {
+  Mat4 C;
+  if (opt_.material == SolidMaterial::StVenantKirchhoff) {
+    // P = F S, S = lambda tr(E) I + 2 mu E:
+    // C = delta_ac S_db + lambda F_ab F_cd + mu (F_ad F_cb + (F F^T)_ac delta_bd)
+    const Eigen::Matrix2d E = 0.5 * (F.transpose() * F - Eigen::Matrix2d::Identity());
+    const Eigen::Matrix2d S = lambda_ * E.trace() * Eigen::Matrix2d::Identity() + 2 * mu_ * E;
+    const Eigen::Matrix2d FF = F * F.transpose();
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        for (int c = 0; c < 2; ++c)
+          for (int d = 0; d < 2; ++d)
+            C(2 * a + b, 2 * c + d) = (a == c ? S(d, b) : 0.0) + lambda_ * F(a, b) * F(c, d) +
+                                      mu_ * (F(a, d) * F(c, b) + (b == d ? FF(a, c) : 0.0));
+    return C;
+  }
+  // neo-Hookean P = mu F + (lambda ln J - mu) H, H = F^-T:
+  // C = mu delta_ac delta_bd + lambda H_ab H_cd - (lambda ln J - mu) H_ad H_cb
+  const double J = std::max(F.determinant(), kMinJ);
+  Eigen::Matrix2d H;
+  H << F(1, 1), -F(1, 0), -F(0, 1), F(0, 0);
+  H /= J;
+  const double s = lambda_ * std::log(J) - mu_;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      for (int c = 0; c < 2; ++c)
+        for (int d = 0; d < 2; ++d)
+          C(2 * a + b, 2 * c + d) = (a == c && b == d ? mu_ : 0.0) + lambda_ * H(a, b) * H(c, d) -
+                                    s * H(a, d) * H(c, b);
+  return C;
+}
+
+template <class Sink>
+void ElasticSolid::force_jacobian_blocks(const Eigen::Matrix2Xd& x, Sink&& sink,
+                                         bool with_constant) const {
+  const bool anti = opt_.clamp_model == SolidOptions::ClampModel::Antisymmetric;
+  // a particle's position in the unknowns: itself, a ghost's mirror (d x_g / d x_m = sign I), or
+  // none (a fixed ghost)
+  auto unknown = [&](Eigen::Index p, double* sign) -> Eigen::Index {
+    *sign = 1;
+    if (p < n_) return p;
+    if (!anti) return -1;
+    const std::size_t g = static_cast<std::size_t>(p - n_);
+    *sign = ghost_sign_[g];
+    return ghost_mirror_[g];
+  };
+  bool constant = false;  // the blocks being added do not depend on x
+  auto add = [&](Eigen::Index p, Eigen::Index q, const Eigen::Matrix2d& block) {
+    double sp = 1, sq = 1;
+    const Eigen::Index up = unknown(p, &sp), uq = unknown(q, &sq);
+    if (up >= 0 && uq >= 0) sink(up, uq, (sp * sq) * block, constant);
+  };
+  // stencil of particle i: B_ii = -sum_j G_ij, B_ij = G_ij (F_i = sum_p x_p B_ip^T)
+  auto stencil_weight = [&](Eigen::Index i, int s) -> Eigen::Vector2d {
+    const std::size_t si = static_cast<std::size_t>(i);
+    if (s < 0) return {-sumg_[2 * si], -sumg_[2 * si + 1]};
+    return {gc_[2 * static_cast<std::size_t>(s)], gc_[2 * static_cast<std::size_t>(s) + 1]};
+  };
+  auto stencil_particle = [&](Eigen::Index i, int s) -> Eigen::Index {
+    return s < 0 ? i : col_[static_cast<std::size_t>(s)];
+  };
+  // elastic: d^2 E / dx_p dx_q = sum_i V B_ip . C_i . B_iq over the stress-carrying particles
+  const Eigen::Index n_stress = anti ? n_ : x.cols();
+  std::vector<Eigen::Matrix<double, 2, 4>> W;  // per stencil member p: W_p(a, (c, d))
+  for (Eigen::Index i = 0; i < n_stress; ++i) {
+    const std::size_t si = static_cast<std::size_t>(i);
+    if (weak_[si]) continue;
+    const int b0 = row_[si], b1 = row_[si + 1];
+    Eigen::Matrix2d F = Eigen::Matrix2d::Zero();
+    for (int k = b0; k < b1; ++k) {
+      const Eigen::Index j = col_[static_cast<std::size_t>(k)];
+      F += (x.col(j) - x.col(i)) * stencil_weight(i, k).transpose();
+    }
+    const Mat4 C = stress_tangent(F);
+    W.resize(static_cast<std::size_t>(b1 - b0 + 1));
+    for (int s = -1; s < b1 - b0; ++s) {
+      const Eigen::Vector2d bp = stencil_weight(i, s < 0 ? -1 : b0 + s);
+      Eigen::Matrix<double, 2, 4>& w = W[static_cast<std::size_t>(s + 1)];
+      for (int a = 0; a < 2; ++a) w.row(a) = bp(0) * C.row(2 * a) + bp(1) * C.row(2 * a + 1);
+    }
+    for (int s = -1; s < b1 - b0; ++s) {
+      const Eigen::Index p = stencil_particle(i, s < 0 ? -1 : b0 + s);
+      const Eigen::Matrix<double, 2, 4>& w = W[static_cast<std::size_t>(s + 1)];
+      for (int t = -1; t < b1 - b0; ++t) {
+        const Eigen::Vector2d bq = stencil_weight(i, t < 0 ? -1 : b0 + t);
+        Eigen::Matrix2d block;  // (a, c) = -V sum_d W_p(a, (c, d)) bq_d
+        for (int a = 0; a < 2; ++a)
+          for (int c = 0; c < 2; ++c) block(a, c) = -vol_ * (w(a, 2 * c) * bq(0) + w(a, 2 * c + 1) * bq(1));
+        add(p, stencil_particle(i, t < 0 ? -1 : b0 + t), block);
+      }
+    }
+  }
+  // hourglass c (x_ij - (a_i F_i + a_j F_j) X_ij) on free particle i (constant), or a weak-pair
+  // spring c (r - l) / r x_ij
+  const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
+  for (Eigen::Index i = 0; i < n_; ++i) {
+    const std::size_t si = static_cast<std::size_t>(i);
+    for (int k = row_[si]; k < row_[si + 1]; ++k) {
+      const std::size_t sk = static_cast<std::size_t>(k);
+      const double c = hc_[sk];
+      if (c == 0) continue;
+      const Eigen::Index j = col_[sk];
+      const double ai = fa_[2 * sk], aj = fa_[2 * sk + 1];
+      constant = ai + aj > 0;
+      if (constant && !with_constant) continue;
+      if (constant) {
+        add(i, j, c * I);
+        add(i, i, -c * I);
+        const Eigen::Vector2d X(xr_[2 * sk], xr_[2 * sk + 1]);
+        for (const auto& [owner, a] : {std::pair<Eigen::Index, double>{i, ai}, {j, aj}}) {
+          if (a == 0) continue;
+          const std::size_t so = static_cast<std::size_t>(owner);
+          for (int s = -1; s < row_[so + 1] - row_[so]; ++s) {
+            const int bond = s < 0 ? -1 : row_[so] + s;
+            add(i, stencil_particle(owner, bond), (-c * a * stencil_weight(owner, bond).dot(X)) * I);
+          }
+        }
+      } else {
+        const Eigen::Vector2d u = x.col(j) - x.col(i);
+        const double r = u.norm();
+        Eigen::Matrix2d K = Eigen::Matrix2d::Zero();
+        if (r > 0) {
+          const Eigen::Vector2d e = u / r;
+          const double q = ls_[sk] / r;
+          K = c * ((1 - q) * I + q * e * e.transpose());
+        }
+        add(i, j, K);
+        add(i, i, -K);
+      }
+    }
+  }
+}
+
+Eigen::SparseMatrix<double> ElasticSolid::force_jacobian() const {
+  std::vector<Eigen::Triplet<double>> t;
+  force_jacobian_blocks(x_, [&](Eigen::Index p, Eigen::Index q, const Eigen::Matrix2d& b, bool) {
+    for (int a = 0; a < 2; ++a)
+      for (int c = 0; c < 2; ++c)
+        t.emplace_back(static_cast<int>(2 * p + a), static_cast<int>(2 * q + c), b(a, c));
+  });
+  Eigen::SparseMatrix<double> J(2 * n_, 2 * n_);
+  J.setFromTriplets(t.begin(), t.end());
+  return J;
+}
+
+bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef) {
+  const double s = -1.0 / mass_;
+  if (!pattern_) {
+    // structure: the lower triangle of every block entry or its transpose, and the diagonal
+    auto pattern = std::make_shared<TangentPattern>();
+    std::vector<Eigen::Triplet<double>> t;
+    for (Eigen::Index i = 0; i < 2 * n_; ++i)
+      t.emplace_back(static_cast<int>(i), static_cast<int>(i), 0.0);
+    force_jacobian_blocks(x, [&](Eigen::Index p, Eigen::Index q, const Eigen::Matrix2d&, bool) {
+      for (int a = 0; a < 2; ++a)
+        for (int c = 0; c < 2; ++c)
+          t.emplace_back(static_cast<int>(2 * p + a), static_cast<int>(2 * q + c), 0.0);
+    });
+    Eigen::SparseMatrix<double> m(2 * n_, 2 * n_);
+    m.setFromTriplets(t.begin(), t.end());
+    const Eigen::SparseMatrix<double> sym = Eigen::SparseMatrix<double>(m.transpose()) + m;
+    Eigen::AMDOrdering<int> amd;
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
+    amd(sym.selfadjointView<Eigen::Lower>(), pinv);
+    pattern->perm = pinv.inverse();
+    Eigen::SparseMatrix<double>& pm = pattern->matrix;
+    pm = sym.selfadjointView<Eigen::Lower>().twistedBy(pattern->perm);
+    pm = pm.triangularView<Eigen::Lower>();
+    pm.makeCompressed();
+    const Eigen::VectorXi& P = pattern->perm.indices();
+    // position of entry (r, c) of J in the permuted lower triangle, and its weight in
+    // (J + J^T)/2: 1 on the diagonal, 1/2 elsewhere (its transpose lands on the same place)
+    auto position = [&](int r, int c) {
+      const int pr = std::max(P(r), P(c)), pc = std::min(P(r), P(c));
+      const int* begin = pm.innerIndexPtr() + pm.outerIndexPtr()[pc];
+      const int* end = pm.innerIndexPtr() + pm.outerIndexPtr()[pc + 1];
+      return static_cast<int>(std::lower_bound(begin, end, pr) - pm.innerIndexPtr());
+    };
+    pattern->constant.assign(static_cast<std::size_t>(pm.nonZeros()), 0.0);
+    force_jacobian_blocks(x, [&](Eigen::Index p, Eigen::Index q, const Eigen::Matrix2d& b,
+                                 bool constant) {
+      for (int a = 0; a < 2; ++a)
+        for (int c = 0; c < 2; ++c) {
+          const int r = static_cast<int>(2 * p + a), col = static_cast<int>(2 * q + c);
+          const int k = position(r, col);
+          if (constant)
+            pattern->constant[static_cast<std::size_t>(k)] += (r == col ? s : 0.5 * s) * b(a, c);
+          else
+            pattern->pos.push_back(r == col ? -1 - k : k);
+        }
+    });
+    pattern_ = std::move(pattern);
+  }
+  TangentFactor& f = *tangent_.factor;
+  // lower triangle of (J + J^T)/2, J = coef I - df/dx / m
+  if (f.matrix.nonZeros() != pattern_->matrix.nonZeros()) f.matrix = pattern_->matrix;
+  double* v = f.matrix.valuePtr();
+  std::copy(pattern_->constant.begin(), pattern_->constant.end(), v);
+  const int* pos = pattern_->pos.data();
+  const double h = 0.5 * s;
+  force_jacobian_blocks(
+      x,
+      [&](Eigen::Index, Eigen::Index, const Eigen::Matrix2d& b, bool) {
+        for (int a = 0; a < 2; ++a)
+          for (int c = 0; c < 2; ++c) {
+            const int k = *pos++;
+            if (k >= 0)
+              v[k] += h * b(a, c);
+            else
+              v[-1 - k] += s * b(a, c);
+          }
+      },
+      false);
+  f.matrix.diagonal().array() += coef;
+  if (!f.analysed) {
+    f.ldlt.analyzePattern(f.matrix);
+    f.analysed = true;
+  }
+  f.ldlt.factorize(f.matrix);
+  if (f.ldlt.info() != Eigen::Success) return false;
+  ++factorizations_;
+  return true;
+}
+
+int ElasticSolid::advance_implicit(double dt, const Eigen::Matrix2Xd& a_ext,
+                                   Eigen::Matrix2Xd* v_avg) {
+  const bool has_ext = a_ext.cols() != 0;
+  const double c = opt_.damping;
+  const double rho = opt_.rho_inf;
+  const double am = (2 * rho - 1) / (rho + 1), af = rho / (rho + 1);
+  const double gamma = 0.5 - am + af, beta = 0.25 * (1 - am + af) * (1 - am + af);
+  // d r / d y of the inertia and damping terms, y = x_{n+1-af} the unknown
+  const double coef = (1 - am) / ((1 - af) * beta * dt * dt) + c * gamma / (beta * dt);
+  xn_ = x_.leftCols(n_);
+  vn_ = v_.leftCols(n_);
+  if (!has_acc_) {
+    // no acceleration carried (first step, or after set_positions / an explicit step): the
+    // equation of motion at the start under this step's load
+    compute_stress(x_);
+    accumulate_forces(x_, an_);
+    if (has_ext) an_ += a_ext;
+    an_ -= c * vn_;
+  }
+  // start: a_{n+1} = a_n
+  x_.leftCols(n_) = xn_ + dt * vn_ + (0.5 * dt * dt) * an_;
+  x_.leftCols(n_) = (1 - af) * x_.leftCols(n_) + af * xn_;
+  update_ghosts();
+  const double tol = opt_.newton_tol * spacing_;
+  const Eigen::Index dof = 2 * n_;
+  Eigen::VectorXd r(dof), dy(dof);
+  // a_{n+1} from y: x_{n+1} = (y - af x_n) / (1 - af), Newmark's x_{n+1} solved for a_{n+1}
+  auto acceleration = [&](Eigen::Index i, int d) {
+    const double x1 = (x_(d, i) - af * xn_(d, i)) / (1 - af);
+    return (x1 - xn_(d, i) - dt * vn_(d, i) - dt * dt * (0.5 - beta) * an_(d, i)) /
+           (beta * dt * dt);
+  };
+  double last = std::numeric_limits<double>::infinity();
+  bool refresh = true, converged = false;  // a fresh tangent at the start of each step
+  for (int it = 0; it < opt_.max_iterations && !converged; ++it) {
+    compute_stress(x_);
+    accumulate_forces(x_, acc_);  // f(y) / m
+    // r = a_{n+1-am} - f(y)/m - b + c v_{n+1-af}
+    for (Eigen::Index i = 0; i < n_; ++i)
+      for (int d = 0; d < 2; ++d) {
+        const double a1 = acceleration(i, d);
+        const double v1 = vn_(d, i) + dt * ((1 - gamma) * an_(d, i) + gamma * a1);
+        const double a_m = (1 - am) * a1 + am * an_(d, i);
+        const double v_f = (1 - af) * v1 + af * vn_(d, i);
+        r(2 * i + d) = a_m - acc_(d, i) - (has_ext ? a_ext(d, i) : 0.0) + c * v_f;
+      }
+    if (refresh && !factorize_tangent(x_, coef)) break;
+    dy = pattern_->perm.transpose() * tangent_.factor->ldlt.solve(pattern_->perm * r);
+    const double size = dy.lpNorm<Eigen::Infinity>() / (1 - af);  // of the update of x_{n+1}
+    if (!std::isfinite(size)) break;
+    for (Eigen::Index i = 0; i < n_; ++i) {
+      x_(0, i) -= dy(2 * i);
+      x_(1, i) -= dy(2 * i + 1);
+    }
+    update_ghosts();
+    ++newton_iterations_;
+    converged = size <= tol;
+    refresh = size > opt_.refresh_ratio * last;
+    last = size;
+  }
+  bool contact = false;
+  if (converged && walls_.enabled) {
+    // a particle past a wall face: the contact needs the sub-steps (a projection after a whole
+    // step pushes the block's contact row into the rest and drives it off)
+    xc_ = (x_.leftCols(n_) - af * xn_) / (1 - af);
+    vc_ = vn_;
+    contact = apply_wall_contact(walls_, xc_, vc_) > 0;
+  }
+  if (!converged || contact) {
+    // no implicit step: redo it in explicit sub-steps from the start
+    if (!contact) ++fallbacks_;
+    x_.leftCols(n_) = xn_;
+    v_.leftCols(n_) = vn_;
+    update_ghosts();
+    has_acc_ = false;
+    return advance_explicit(dt, a_ext, v_avg);
+  }
+  for (Eigen::Index i = 0; i < n_; ++i)
+    for (int d = 0; d < 2; ++d) {
+      const double a1 = acceleration(i, d);
+      v_(d, i) = vn_(d, i) + dt * ((1 - gamma) * an_(d, i) + gamma * a1);
+      acc_(d, i) = a1;
+    }
+  an_ = acc_;
+  has_acc_ = true;
+  x_.leftCols(n_) = (x_.leftCols(n_) - af * xn_) / (1 - af);
+  update_ghosts();
+  if (desc_.break_strain) update_bonds();
+  if (v_avg) *v_avg = (x_.leftCols(n_) - xn_) / dt;
+  return 1;
+}
+
+}  // namespace slosh
