@@ -289,7 +289,9 @@ TEST(SolidImplicit, NumericalDampingOfTheFirstModeIsSmall) {
     const double loss = amplitude_loss_per_period(SolidIntegrator::Implicit, dt);
     std::printf("[damping] implicit, dt = %.1f ms: amplitude loss %.3f %% per period\n", dt * 1e3,
                 100 * loss);
-    if (dt <= 1e-3) EXPECT_LT(loss, 0.01);
+    if (dt <= 1e-3) {
+      EXPECT_LT(loss, 0.01);
+    }
     EXPECT_GT(loss, -0.002);  // no growth
   }
   EXPECT_LT(std::abs(reference), 0.002);
