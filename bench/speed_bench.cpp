@@ -40,6 +40,8 @@ namespace {
 
 // What "today" means: the explicit solid and the incomplete-Cholesky CG, selected by scene keys.
 const std::vector<std::string> kTodayPaths = {"solids.0.integrator=explicit", "pressure.solver=cg"};
+// the multigrid-preconditioned CG, selectable beside the default ICCG
+const std::string kAmg = "pressure.solver=amg";
 
 struct Options {
   std::string slosh = SLOSH_BINARY;
@@ -249,11 +251,16 @@ std::string paths_section(Bench& b, const std::string& command) {
       std::vector<std::string> today = base;
       today.insert(today.end(), kTodayPaths.begin(), kTodayPaths.end());
       const std::string tag = Bench::fmt(l0, 1) + "mm-" + std::to_string(threads) + "t";
+      std::vector<std::string> amg = base;
+      amg.push_back(kAmg);
       const Result old = b.run("paths-" + tag + "-today", "scenes/baffle_les.json", today, threads);
-      const Result now = b.run("paths-" + tag + "-default", "scenes/baffle_les.json", base, threads);
-      for (const Result* r : {&old, &now}) {
-        const bool is_new = r == &now;
-        rows += "| " + Bench::fmt(l0, 1) + " | " + (is_new ? "default" : "today") + " | " +
+      const Result dflt = b.run("paths-" + tag + "-default", "scenes/baffle_les.json", base, threads);
+      const Result with_amg = b.run("paths-" + tag + "-amg", "scenes/baffle_les.json", amg, threads);
+      for (const Result* r : {&old, &dflt, &with_amg}) {
+        const Result& now = *r;
+        const bool is_new = r != &old;
+        rows += "| " + Bench::fmt(l0, 1) + " | " +
+                (r == &old ? "today" : r == &dflt ? "default" : "default + AMG") + " | " +
                 std::to_string(threads) + " | " + Bench::fmt(window, 3) + " | " +
                 Bench::fmt(r->particles, 0) + " | " + std::to_string(r->steps) + " | " +
                 Bench::fmt(r->wall_per_simulated(), 1) + " | " +
@@ -270,8 +277,9 @@ std::string paths_section(Bench& b, const std::string& command) {
   return context("Written by bench/speed_bench.cpp:", command) +
          "`scenes/baffle_les.json` from rest over the window at each spacing, rendering off; "
          "\"today\" adds `--set " + kTodayPaths[0] + " --set " + kTodayPaths[1] +
-         "` (explicit solid sub-steps, ICCG), \"default\" runs the scene as it is; both rows of "
-         "a pair one after the other on the same binary. Particles: fluid + wall + dummy (the "
+         "` (explicit solid sub-steps, ICCG), \"default\" runs the scene as it is, \"default + "
+         "AMG\" adds `--set " + kAmg + "`; the rows of a spacing one after the other on the same "
+         "binary. Particles: fluid + wall + dummy (the "
          "PPE's and the lists' particles). ms per step by stage (run.json timing.stages_s), the "
          "step's total from the process's wall time; peak memory from the operating system; "
          "tip half range and the largest wave_right over the window, and the default's "
@@ -315,13 +323,14 @@ std::string dambreak_section(Bench& b, const std::string& command) {
   const double window = 0.2 * b.options().scale;
   const std::vector<std::string> base = {"resolution.l0=0.002", "time.fixed_dt=1e-4",
                                          "time.end=" + Bench::fmt(window, 4)};
-  std::vector<std::string> iccg = base;
+  std::vector<std::string> iccg = base, amg = base;
   iccg.push_back("pressure.solver=cg");
-  const Result old = b.run("dambreak-today", "scenes/dam_break.json", iccg, 1);
-  const Result now = b.run("dambreak-default", "scenes/dam_break.json", base, 1);
+  amg.push_back(kAmg);
+  const Result old = b.run("dambreak-iccg", "scenes/dam_break.json", iccg, 1);
+  const Result now = b.run("dambreak-amg", "scenes/dam_break.json", amg, 1);
   std::string rows;
   for (const Result* r : {&old, &now})
-    rows += "| " + std::string(r == &now ? "default" : "today (ICCG)") + " | " +
+    rows += "| " + std::string(r == &now ? "AMG-CG" : "ICCG") + " | " +
             Bench::fmt(r->particles, 0) + " | " + std::to_string(r->steps) + " | " +
             Bench::fmt(r->mega_particle_steps_per_s(), 3) + " | " + stage_cells(*r) + " | " +
             Bench::fmt(r->proc.peak_mb, 0) + " | " +
@@ -332,7 +341,7 @@ std::string dambreak_section(Bench& b, const std::string& command) {
          " s on one thread, rendering off: particle-steps per second, to compare with other "
          "MPS codes (fluid only; particles: fluid + wall + dummy).\n\n"
          "| pressure solver | particles | steps | M particle-steps/s | neighbours ms | explicit "
-         "ms | pressure ms | solid ms | collision ms | step ms | peak MB | wall / today's |\n"
+         "ms | pressure ms | solid ms | collision ms | step ms | peak MB | wall / ICCG's |\n"
          "|---|---|---|---|---|---|---|---|---|---|---|---|\n" +
          rows;
 }
