@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -157,6 +158,10 @@ Snapshot read_vtp(const std::string& path) {
         s.x(0, i) = take<double>(text, at);
         s.x(1, i) = take<double>(text, at);
         take<double>(text, at);
+        // a frame of such a state would draw nothing meaningful, and say nothing about it
+        if (!std::isfinite(s.x(0, i)) || !std::isfinite(s.x(1, i)))
+          throw std::runtime_error(path + ": particle " + std::to_string(i) +
+                                   " has a non-finite position");
       } else if (name == "velocity") {
         s.v(0, i) = take<float>(text, at);
         s.v(1, i) = take<float>(text, at);

@@ -16,7 +16,8 @@ struct Snapshot {
   ParticleState state;
 };
 
-// Throws std::runtime_error when the file cannot be written or read.
+// Throws std::runtime_error when the file cannot be written or read, or (read_vtp) holds a
+// particle with a non-finite position.
 void write_vtp(const std::string& path, const Snapshot& snap);
 Snapshot read_vtp(const std::string& path);
 // entries: (time, file name relative to the .pvd)

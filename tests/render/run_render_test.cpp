@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -146,6 +147,19 @@ TEST(RunRender, MissingInputsReturn2NamingTheFile) {
   res = render_run_directory(dir, tiny_settings(160, 90));
   EXPECT_EQ(res.code, 2);
   EXPECT_NE(res.message.find("particles_1.vtp"), std::string::npos) << res.message;
+}
+
+TEST(RunRender, SnapshotWithANonFinitePositionReturns2NamingTheParticle) {
+  const slosh::testing::ScopedDir tmp("nan snapshot");
+  const std::string dir = slosh::testing::make_tiny_run(tmp.path(), 2);
+  Snapshot bad = slosh::testing::tiny_snapshot(0.1, 0);
+  bad.state.x(1, 7) = std::nan("");
+  write_vtp((fs::path(dir) / "snapshots" / "particles_1.vtp").string(), bad);
+  const RunRenderResult res = render_run_directory(dir, tiny_settings(160, 90));
+  EXPECT_EQ(res.code, 2);
+  EXPECT_NE(res.message.find("particles_1.vtp"), std::string::npos) << res.message;
+  EXPECT_NE(res.message.find("particle 7 has a non-finite position"), std::string::npos)
+      << res.message;
 }
 
 TEST(ProbeTable, ReadsColumnsWithEmptyCells) {
