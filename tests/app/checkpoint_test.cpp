@@ -214,6 +214,11 @@ TEST_F(Checkpoints, KilledAtRandomMomentsResumesBitwise) {
     }
     kill(pid, SIGKILL);
     waitpid(pid, &status, 0);
+    if (WIFEXITED(status)) {  // it reached time.end between the last look and the kill
+      ASSERT_EQ(WEXITSTATUS(status), 0) << "attempt " << attempts;
+      fresh = true;
+      continue;
+    }
     ASSERT_TRUE(WIFSIGNALED(status));
     ++kills;
     if (fs::exists(killed / "checkpoint.bin.tmp")) ++during_write;
