@@ -273,6 +273,10 @@ void AmgPreconditioner::setup(const CsrView& A) {
     levels_.back().view = levels_.back().A.view();
     theta *= 0.5;
   }
+  factor_coarsest();
+}
+
+void AmgPreconditioner::factor_coarsest() {
   Level& last = levels_.back();
   const CsrView& C = last.view;
   Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(C.rows, C.rows);
@@ -314,6 +318,70 @@ void AmgPreconditioner::reset_finest(const CsrView& A, const std::vector<int>* p
   }
   L.view = A;
   set_smoother(L);
+}
+
+namespace {
+
+void put_csr(StateWriter& w, const CsrMatrix& M) { w(M.rows, M.cols, M.ptr, M.col, M.val); }
+
+void get_csr(StateReader& r, CsrMatrix& M, const char* what) {
+  r(M.rows, M.cols, M.ptr, M.col, M.val);
+  const auto bad = [&](const std::string& why) { r.fail(std::string("AMG ") + what + ": " + why); };
+  if (M.rows < 0 || M.cols < 0 || M.ptr.size() != static_cast<std::size_t>(M.rows) + 1)
+    bad("row offsets do not match its size");
+  if (M.ptr.front() != 0 || static_cast<std::size_t>(M.ptr.back()) != M.col.size() ||
+      M.col.size() != M.val.size())
+    bad("entry count does not match its offsets");
+  for (int i = 0; i < M.rows; ++i)
+    if (M.ptr[i] > M.ptr[i + 1]) bad("row offsets decrease");
+  for (int c : M.col)
+    if (c < 0 || c >= M.cols) bad("column out of range");
+}
+
+}  // namespace
+
+void AmgPreconditioner::save(StateWriter& w) const {
+  const int count = levels();
+  w(count);
+  for (int l = 0; l < count; ++l) {
+    const Level& L = levels_[static_cast<std::size_t>(l)];
+    if (l > 0) put_csr(w, L.A);
+    if (l + 1 < count) put_csr(w, L.P);
+  }
+}
+
+void AmgPreconditioner::load(StateReader& r) {
+  int count = 0;
+  r(count);
+  if (count < 0 || count > opt_.max_levels) r.fail("AMG: " + std::to_string(count) + " levels");
+  levels_.assign(static_cast<std::size_t>(count), Level());
+  for (int l = 0; l < count; ++l) {
+    Level& L = levels_[static_cast<std::size_t>(l)];
+    if (l > 0) {
+      get_csr(r, L.A, "coarse matrix");
+      const int above = levels_[static_cast<std::size_t>(l) - 1].P.cols;
+      if (L.A.rows != L.A.cols || L.A.rows != above) r.fail("AMG: coarse matrix of the wrong size");
+      L.view = L.A.view();
+    }
+    if (l + 1 < count) {
+      get_csr(r, L.P, "prolongator");
+      if (l > 0 && L.P.rows != L.A.rows) r.fail("AMG: prolongator of the wrong size");
+      L.R = transpose(L.P);
+    }
+  }
+  try {
+    for (int l = 1; l + 1 < count; ++l) set_smoother(levels_[static_cast<std::size_t>(l)]);
+    if (count > 1) {
+      // the finest matrix comes with the next reset_finest; its rows are P's
+      levels_[0].view = CsrView{levels_[0].P.rows, nullptr, nullptr, nullptr};
+      factor_coarsest();
+    } else {
+      levels_.clear();
+    }
+  } catch (const std::runtime_error& e) {
+    levels_.clear();
+    r.fail(e.what());
+  }
 }
 
 // x = B b on level l, b in levels_[l].b, x into levels_[l].x

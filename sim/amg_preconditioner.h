@@ -21,6 +21,8 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "state_io.h"
+
 namespace slosh {
 
 // Compressed rows; a symmetric matrix in Eigen's column-major storage reads as this directly.
@@ -57,6 +59,12 @@ class AmgPreconditioner {
   void reset_finest(const CsrView& A, const std::vector<int>* previous_row = nullptr);
   // z = B r, one symmetric V-cycle
   void apply(const double* r, double* z) const;
+  // The hierarchy for a checkpoint: the coarse matrices and the prolongators, without the
+  // finest matrix (the caller's). After load the next call must be reset_finest with previous
+  // rows. load checks every array against the others and throws std::runtime_error (through r)
+  // on a mismatch; the smoothers and the coarse factor are rebuilt, as setup builds them.
+  void save(StateWriter& w) const;
+  void load(StateReader& r);
   int levels() const { return static_cast<int>(levels_.size()); }
   int rows() const { return levels_.empty() ? 0 : levels_[0].view.rows; }
   // unknowns on each level
@@ -74,6 +82,7 @@ class AmgPreconditioner {
     mutable Eigen::VectorXd x, b, r, x_old;
   };
   void set_smoother(Level& level) const;
+  void factor_coarsest();  // the last level's dense Cholesky
   void vcycle(std::size_t l) const;
 
   AmgOptions opt_;

@@ -89,6 +89,17 @@ class AmgSolver final : public PressureSolver {
   }
   std::string name() const override { return "amg"; }
   int levels() const override { return amg_.levels(); }
+  void save_state(StateWriter& w) const override {
+    w(since_setup_, current_);
+    if (since_setup_ > 0) amg_.save(w);
+  }
+  void load_state(StateReader& r, int particles) override {
+    r(since_setup_, current_);
+    if (since_setup_ < 0) r.fail("AMG: negative step count");
+    for (int i : current_)
+      if (i < 0 || i >= particles) r.fail("AMG: particle index out of range");
+    if (since_setup_ > 0) amg_.load(r);
+  }
 
  private:
   double tolerance_;

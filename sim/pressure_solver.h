@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "scene.h"
+#include "state_io.h"
 
 namespace slosh {
 
@@ -27,6 +28,10 @@ class PressureSolver {
   // leave the free surface).
   virtual void set_unknowns(const std::vector<int>& /*particle_of*/) {}
   int last_iterations() const { return iterations_; }
+  // what the solver carries from one step's matrix to the next, for checkpoints (a solver built
+  // for the same scene, with as many particles, reads it back)
+  virtual void save_state(StateWriter& /*w*/) const {}
+  virtual void load_state(StateReader& /*r*/, int /*particles*/) {}
   // multigrid levels of the last solve (1 for the single-level solvers)
   virtual int levels() const { return 1; }
 
@@ -41,12 +46,10 @@ class PressureSolver {
 // (BENCHMARKS.md, ppe-bench).
 enum class IcOrdering { Natural, Amd };
 
-// Matrices solved with one AMG hierarchy before it is built anew. Runs build it for each step's
-// matrix: a hierarchy carried over from earlier steps is not in a checkpoint, so a resumed run
-// would precondition differently and leave the straight run's trajectory at rounding level.
-// Carrying it over 10 steps kept the iterations (9.9 against 9.7 per solve in baffle_les) and
-// saved most of the setup, a gain for runs that do not need bitwise resumption.
-constexpr int kAmgRebuildInterval = 1;
+// Matrices solved with one AMG hierarchy before it is built anew; in between only the finest
+// level takes the new matrix. The hierarchy is part of the checkpoint, so a resumed run
+// preconditions as the straight run does.
+constexpr int kAmgRebuildInterval = 10;
 
 // amg_rebuild: the AMG hierarchy is built for every amg_rebuild-th matrix and reused for those
 // between (1: built for each).

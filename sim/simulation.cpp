@@ -285,7 +285,7 @@ struct Simulation::Impl {
 };
 
 namespace {
-constexpr char kStateMagic[] = "slosh-state-1";
+constexpr char kStateMagic[] = "slosh-state-2";
 }
 
 void Simulation::save_state(std::ostream& out) const {
@@ -293,6 +293,7 @@ void Simulation::save_state(std::ostream& out) const {
   w(std::string(kStateMagic), static_cast<long>(impl_->solids.size()));
   Impl::state_fields(*impl_, w);
   for (const auto& c : impl_->solids) c.save_state(w);
+  impl_->solver->save_state(w);
 }
 
 void Simulation::load_state(std::istream& in, const std::string& what) {
@@ -306,6 +307,7 @@ void Simulation::load_state(std::istream& in, const std::string& what) {
            std::to_string(impl_->solids.size()) + " (another scene?)");
   Impl::state_fields(*impl_, r);
   for (auto& c : impl_->solids) c.load_state(r);
+  impl_->solver->load_state(r, static_cast<int>(impl_->s.size()));
 }
 
 Simulation::Simulation(const SceneDesc& scene) : impl_(std::make_unique<Impl>(scene)) {}

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "elastic_solid.h"
+#include "pressure_solver.h"
 #include "scene_loader.h"
 #include "simulation.h"
 
@@ -57,6 +58,25 @@ TEST(Checkpoint, ResumedRunIsBitwiseTheUninterruptedOneAfterBondsBroke) {
   resumed.load_state(saved, "saved state");
   EXPECT_EQ(resumed.steps(), 15);
   for (int k = 0; k < 15; ++k) resumed.step();
+  expect_same(whole, resumed);
+}
+
+// the AMG hierarchy is reused over several steps (kAmgRebuildInterval): a save between two
+// rebuilds carries it, so the resumed run preconditions as the straight one does
+TEST(Checkpoint, ResumedAmgRunIsBitwiseBetweenHierarchyRebuilds) {
+  SceneDesc sc = breaking_baffle();
+  sc.pressure_solver = PressureSolverKind::Amg;
+  static_assert(kAmgRebuildInterval > 3, "the save below falls between two rebuilds");
+  const int before_save = kAmgRebuildInterval + 3, after = 2 * kAmgRebuildInterval;
+  Simulation whole(sc);
+  for (int k = 0; k < before_save; ++k) whole.step();
+  std::stringstream saved;
+  whole.save_state(saved);
+  for (int k = 0; k < after; ++k) whole.step();
+
+  Simulation resumed(sc);
+  resumed.load_state(saved, "saved state");
+  for (int k = 0; k < after; ++k) resumed.step();
   expect_same(whole, resumed);
 }
 
