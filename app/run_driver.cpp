@@ -336,7 +336,11 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     if (snap_clock.due(t)) {
       char name[40];
       std::snprintf(name, sizeof name, "particles_%06ld.vtp", rec.snapshots);
-      write_vtp((snap_dir / name).string(), sim->snapshot());
+      Snapshot snap = sim->snapshot();
+      // before the first pressure solve the particles carry p = 0; the first frame shows the still
+      // fluid's hydrostatic pressure instead, as p_right does (the state itself is not changed)
+      if (sim->steps() == 0) fill_hydrostatic_pressure(snap, desc.density, desc.gravity);
+      write_vtp((snap_dir / name).string(), snap);
       series.emplace_back(t, name);
       // rewritten after each snapshot so that a crash leaves a valid series
       const fs::path pvd = snap_dir / "particles.pvd";

@@ -352,7 +352,7 @@ std::vector<KeySpec> make_schema() {
   }
   add("render.pressure_range", KeyType::Range, json::array({0, 1500}), "Pa",
       "colour-map range [min, max] for pressure");
-  add("render.stress_range", KeyType::Range, json::array({0, 2e5}), "Pa",
+  add("render.stress_range", KeyType::Range, json::array({0, 1e5}), "Pa",
       "colour-map range [min, max] for the solid's von Mises stress");
   add("render.speed_range", KeyType::Range, json::array({0, 0.5}), "m/s",
       "colour-map range [min, max] for speed");

@@ -1,6 +1,9 @@
-// Colour-map tables: 17 anchors (every 16th entry of the published 256-entry tables of
-// van der Walt & Smith, matplotlib 1.5 / BIDS colormap, CC0), linearly interpolated. With anchors
-// this close the interpolation stays within about 1/255 of the full tables.
+// Colour-map tables. viridis, inferno: 17 anchors (every 16th entry of the published 256-entry
+// tables of van der Walt & Smith, matplotlib 1.5 / BIDS colormap, CC0), linearly interpolated; with
+// anchors this close the interpolation stays within about 1/255 of the full tables.
+// YlOrRd: the 9 classes of ColorBrewer's sequential yellow-orange-red scheme (Brewer, Harrower &
+// Penn State, colorbrewer2.org, Apache 2.0), evenly spaced and linearly interpolated, as
+// matplotlib's "YlOrRd" builds it from the same 9 colours.
 #include "colormap.h"
 
 #include <algorithm>
@@ -36,12 +39,33 @@ constexpr Table kInferno = {{
     {0.988362f, 0.998364f, 0.644924f},
 }};
 
+// #ffffcc #ffeda0 #fed976 #feb24c #fd8d3c #fc4e2a #e31a1c #bd0026 #800026
+constexpr std::array<Rgb, 9> kYlOrRd = {{
+    {255 / 255.f, 255 / 255.f, 204 / 255.f}, {255 / 255.f, 237 / 255.f, 160 / 255.f},
+    {254 / 255.f, 217 / 255.f, 118 / 255.f}, {254 / 255.f, 178 / 255.f, 76 / 255.f},
+    {253 / 255.f, 141 / 255.f, 60 / 255.f},  {252 / 255.f, 78 / 255.f, 42 / 255.f},
+    {227 / 255.f, 26 / 255.f, 28 / 255.f},   {189 / 255.f, 0 / 255.f, 38 / 255.f},
+    {128 / 255.f, 0 / 255.f, 38 / 255.f},
+}};
+
+Rgb sample_even(const std::array<Rgb, 9>& table, double t) {
+  if (!(t > 0)) return table.front();
+  if (t >= 1) return table.back();
+  const double u = t * (table.size() - 1);
+  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(u), table.size() - 2);
+  const float f = static_cast<float>(u - static_cast<double>(k));
+  const Rgb& p = table[k];
+  const Rgb& q = table[k + 1];
+  return {p.r + f * (q.r - p.r), p.g + f * (q.g - p.g), p.b + f * (q.b - p.b)};
+}
+
 // Position of anchor k in the 256-entry table, as a fraction of 255.
 double anchor_position(std::size_t k) { return k == 16 ? 1.0 : (16.0 * k) / 255.0; }
 
 }  // namespace
 
 Rgb sample(ColorMap map, double t) {
+  if (map == ColorMap::YlOrRd) return sample_even(kYlOrRd, t);
   const Table& table = map == ColorMap::Viridis ? kViridis : kInferno;
   if (!(t > 0)) return table.front();  // also catches NaN
   if (t >= 1) return table.back();

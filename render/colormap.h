@@ -1,5 +1,6 @@
-// Perceptually uniform colour maps (viridis, inferno) and the scalar -> colour mapping that frames
-// and colour bars share.
+// Colour maps and the scalar -> colour mapping that frames and colour bars share: viridis and
+// inferno (perceptually uniform, dark at the low end) and ColorBrewer's YlOrRd (light yellow to dark
+// red, never black: the baffle's stress stays readable where it is small).
 #pragma once
 
 namespace slosh::render {
@@ -8,7 +9,7 @@ struct Rgb {
   float r = 0, g = 0, b = 0;  // sRGB, 0..1
 };
 
-enum class ColorMap { Viridis, Inferno };
+enum class ColorMap { Viridis, Inferno, YlOrRd };
 
 // t is clamped to [0, 1].
 Rgb sample(ColorMap map, double t);

@@ -8,7 +8,6 @@
 #include <cstdio>
 
 #include "chart.h"
-#include "colormap.h"
 
 namespace slosh::render {
 namespace {
@@ -125,11 +124,11 @@ struct FrameRenderer::Impl {
     const Kind k = st.kind[static_cast<std::size_t>(i)];
     if (k == Kind::Wall) return pal.wall;
     if (set.field == Field::Speed)
-      return map_value(ColorMap::Viridis, st.v.col(i).norm(), set.speed_range.lo, set.speed_range.hi);
+      return map_value(kFluidMap, st.v.col(i).norm(), set.speed_range.lo, set.speed_range.hi);
     if (k == Kind::Solid)
-      return map_value(ColorMap::Inferno, st.stress[i], set.stress_range.lo, set.stress_range.hi);
+      return map_value(kStressMap, st.stress[i], set.stress_range.lo, set.stress_range.hi);
     if (set.field == Field::Stress) return pal.fluid_plain;
-    return map_value(ColorMap::Viridis, st.p[i], set.pressure_range.lo, set.pressure_range.hi);
+    return map_value(kFluidMap, st.p[i], set.pressure_range.lo, set.pressure_range.hi);
   }
 
   void draw_particles(const Snapshot& snap) {
@@ -171,10 +170,40 @@ struct FrameRenderer::Impl {
     std::vector<Point> outline{pixel(0, 0), pixel(W, 0), pixel(W, H), pixel(0, H), pixel(0, 0)};
     canvas.polyline(outline, std::max(1.5f, 2.0f * s), pal.tank_outline);
     if (!rolling) return;
-    // the roll pivot: a wedge under the bottom mid-point, outside the walls so it hides nothing
+    // the roll pivot (width/2, 0): a wedge under the bottom wall and a line from its apex up to the
+    // pivot; a mark on the point itself would hide the clamp of a baffle standing there
     const double m = margin();
-    canvas.triangle(pixel(0.5 * W, -0.45 * m), pixel(0.5 * W - 0.4 * m, -m), pixel(0.5 * W + 0.4 * m, -m),
-                    pal.tank_outline);
+    const Point pivot = pixel(0.5 * W, 0), apex = pixel(0.5 * W, -0.45 * m);
+    canvas.line(pivot, apex, std::max(1.0f, 1.5f * s), pal.tank_outline);
+    canvas.triangle(apex, pixel(0.5 * W - 0.4 * m, -m), pixel(0.5 * W + 0.4 * m, -m), pal.tank_outline);
+  }
+
+  // A horizontal bar of a round length at the bottom left of the view, with end ticks and its
+  // length written above it; the scale is the same in both frames and every frame of the run.
+  static double round_length(double target) {
+    const double p = std::pow(10.0, std::floor(std::log10(target)));
+    for (double f : {5.0, 2.0, 1.0})
+      if (f * p <= target) return f * p;
+    return p;
+  }
+  double scale_bar_length() const {
+    return round_length(std::min(0.2 * set.tank_width, 180.0 * s / scale));
+  }
+  std::string scale_bar_label() const {
+    const double L = scale_bar_length();
+    if (L >= 1) return fmt("%g m", L);
+    if (L >= 0.01) return fmt("%g cm", L * 100);
+    return fmt("%g mm", L * 1000);
+  }
+  void draw_scale_bar() {
+    const float len = static_cast<float>(scale_bar_length() * scale);
+    const float x0 = view.x0 + 6 * s, x1 = x0 + len, y = view.y1 - 34 * s;
+    const Color col{0.2f, 0.2f, 0.2f};
+    const float w = std::max(1.5f, 2.5f * s);
+    canvas.line({x0, y}, {x1, y}, w, col);
+    canvas.line({x0, y - 5 * s}, {x0, y + 5 * s}, w, col);
+    canvas.line({x1, y - 5 * s}, {x1, y + 5 * s}, w, col);
+    canvas.text(0.5f * (x0 + x1), y - 8 * s, scale_bar_label(), 16 * s, col, Align::Center);
   }
 
   // Gravity as seen in the view: straight down in the lab, tilted by -roll in the tank frame.
@@ -193,14 +222,20 @@ struct FrameRenderer::Impl {
     canvas.text(c.x + 14 * s, c.y - 8 * s, "g", 20 * s, col);
   }
 
-  // A vertical colour bar with ticks in box b; returns nothing, fills title, bar and labels.
-  void color_bar(Box b, const std::string& title, ColorMap map, Range r, const char* unit,
-                 double divisor) {
+  // A vertical colour bar with ticks in box b. Its top end is a triangle in the top colour: values
+  // above hi take it; so does the bottom end when lo > 0 (none of the fields goes below 0).
+  // above, below: shares of this frame's coloured particles beyond the range, written beside
+  // the triangles when not zero.
+  void color_bar(Box b, const std::string& title, ColorMap map, Range r, const std::string& unit,
+                 double divisor, double above, double below) {
     const float fs = 17 * s;
     canvas.text(b.x0, b.y0 + fs, title, fs, pal.text);
-    canvas.text(b.x0, b.y0 + 2.2f * fs, std::string("(") + unit + ")", fs, pal.text);
-    const float bx0 = b.x0 + 2 * s, bx1 = bx0 + 24 * s;
-    const float by0 = b.y0 + 3.0f * fs, by1 = b.y1 - 0.6f * fs;
+    canvas.text(b.x0, b.y0 + 2.2f * fs, "(" + unit + ")", fs, pal.text);
+    const bool low_end = r.lo > 0;
+    const float tri = 1.1f * fs;  // height of a triangle end
+    const float bx0 = b.x0 + 2 * s, bx1 = bx0 + 24 * s, bxm = 0.5f * (bx0 + bx1);
+    const float ty0 = b.y0 + 3.0f * fs, ty1 = b.y1 - 0.6f * fs;  // the bar with its ends
+    const float by0 = ty0 + tri, by1 = low_end ? ty1 - tri : ty1;
     if (by1 <= by0 + 10) return;
     const int steps = std::max(2, static_cast<int>(by1 - by0));
     for (int k = 0; k < steps; ++k) {  // one strip per pixel row
@@ -208,7 +243,18 @@ struct FrameRenderer::Impl {
       canvas.rect(bx0, y, bx1, by1 - (by1 - by0) * k / steps + 0.5f,
                   sample(map, (k + 0.5) / steps));
     }
-    canvas.rect_outline(bx0, by0, bx1, by1, 1.0f, pal.text);
+    const float lw = 1.0f;
+    canvas.triangle({bxm, ty0}, {bx0, by0 + 0.5f}, {bx1, by0 + 0.5f}, sample(map, 1.0));
+    canvas.line({bx0, by0}, {bxm, ty0}, lw, pal.text);
+    canvas.line({bxm, ty0}, {bx1, by0}, lw, pal.text);
+    if (low_end) {
+      canvas.triangle({bxm, ty1}, {bx0, by1 - 0.5f}, {bx1, by1 - 0.5f}, sample(map, 0.0));
+      canvas.line({bx0, by1}, {bxm, ty1}, lw, pal.text);
+      canvas.line({bxm, ty1}, {bx1, by1}, lw, pal.text);
+    }
+    canvas.line({bx0, by0}, {bx0, by1}, lw, pal.text);
+    canvas.line({bx1, by0}, {bx1, by1}, lw, pal.text);
+    if (!low_end) canvas.line({bx0, by1}, {bx1, by1}, lw, pal.text);
     const double lo = r.lo / divisor, hi = r.hi / divisor;
     const std::vector<double> ticks = nice_ticks(lo, hi, 5);
     const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : hi - lo;
@@ -217,6 +263,31 @@ struct FrameRenderer::Impl {
       canvas.rect(bx1, y - 0.75f, bx1 + 6 * s, y + 0.75f, pal.text);
       canvas.text(bx1 + 9 * s, y + 0.36f * fs, format_tick(v, step), fs, pal.text);
     }
+    const auto share = [](double f) {
+      return f < 0.01 ? std::string("<1 %") : fmt("%.0f %%", 100 * f);
+    };
+    const Color note{0.35f, 0.35f, 0.35f};
+    if (above > 0) canvas.text(bx1 + 9 * s, ty0 + 0.3f * fs, share(above) + " above", 0.85f * fs, note);
+    if (below > 0 && low_end)
+      canvas.text(bx1 + 9 * s, ty1 + 0.3f * fs, share(below) + " below", 0.85f * fs, note);
+  }
+
+  // Shares of the particles of `kind` (Fluid also counts for Solid in the speed field) whose value
+  // lies above r.hi and below r.lo.
+  struct Beyond {
+    double above = 0, below = 0;
+  };
+  template <class Value>
+  static Beyond beyond(const ParticleState& st, bool (*counted)(Kind), Value value, Range r) {
+    long n = 0, up = 0, down = 0;
+    for (Eigen::Index i = 0; i < st.size(); ++i) {
+      if (!counted(st.kind[static_cast<std::size_t>(i)])) continue;
+      const double v = value(i);
+      ++n;
+      up += v > r.hi;
+      down += v < r.lo;
+    }
+    return n == 0 ? Beyond{} : Beyond{double(up) / n, double(down) / n};
   }
 
   void draw_panel(const Snapshot& snap) {
@@ -227,23 +298,33 @@ struct FrameRenderer::Impl {
       has_solid = has_solid || st.kind[static_cast<std::size_t>(i)] == Kind::Solid;
       if (st.broken.size() == st.size() && st.broken[i] > 0) ++broken;
     }
+    const auto fluid = [](Kind k) { return k == Kind::Fluid; };
+    const auto solid = [](Kind k) { return k == Kind::Solid; };
+    const auto moving = [](Kind k) { return k == Kind::Fluid || k == Kind::Solid; };
+    const auto pressure = [&](Eigen::Index i) { return st.p[i]; };
+    const auto stress = [&](Eigen::Index i) { return st.stress[i]; };
+    const auto speed = [&](Eigen::Index i) { return st.v.col(i).norm(); };
     const float legend_h = broken > 0 ? 40 * s : 0.f;
     Box area{panel.x0, panel.y0, panel.x1, panel.y1 - legend_h};
     const BarUnit su = pascal_unit(set.stress_range);
+    const BarUnit pu = pascal_unit(set.pressure_range);
+    const Beyond pb = beyond(st, +fluid, pressure, set.pressure_range);
+    const Beyond sb = beyond(st, +solid, stress, set.stress_range);
     if (set.field == Field::Pressure && has_solid) {
       const float mid = 0.5f * (area.y0 + area.y1);
-      const BarUnit pu = pascal_unit(set.pressure_range);
-      color_bar({area.x0, area.y0, area.x1, mid - 6 * s}, "fluid pressure", ColorMap::Viridis,
-                set.pressure_range, pu.unit, pu.divisor);
-      color_bar({area.x0, mid + 6 * s, area.x1, area.y1}, "baffle stress", ColorMap::Inferno,
-                set.stress_range, (std::string(su.unit) + ", von Mises").c_str(), su.divisor);
+      color_bar({area.x0, area.y0, area.x1, mid - 6 * s}, "fluid pressure", kFluidMap,
+                set.pressure_range, pu.unit, pu.divisor, pb.above, pb.below);
+      color_bar({area.x0, mid + 6 * s, area.x1, area.y1}, "baffle stress", kStressMap,
+                set.stress_range, std::string(su.unit) + ", von Mises", su.divisor, sb.above, sb.below);
     } else if (set.field == Field::Pressure) {
-      const BarUnit pu = pascal_unit(set.pressure_range);
-      color_bar(area, "fluid pressure", ColorMap::Viridis, set.pressure_range, pu.unit, pu.divisor);
+      color_bar(area, "fluid pressure", kFluidMap, set.pressure_range, pu.unit, pu.divisor, pb.above,
+                pb.below);
     } else if (set.field == Field::Stress) {
-      color_bar(area, "von Mises stress", ColorMap::Inferno, set.stress_range, su.unit, su.divisor);
+      color_bar(area, "von Mises stress", kStressMap, set.stress_range, su.unit, su.divisor, sb.above,
+                sb.below);
     } else {
-      color_bar(area, "speed", ColorMap::Viridis, set.speed_range, "m/s", 1.0);
+      const Beyond vb = beyond(st, +moving, speed, set.speed_range);
+      color_bar(area, "speed", kFluidMap, set.speed_range, "m/s", 1.0, vb.above, vb.below);
     }
     if (broken > 0) {
       const float y = panel.y1 - 0.5f * legend_h;
@@ -304,6 +385,7 @@ const Image& FrameRenderer::render(const Snapshot& snap, const ProbeTable* probe
   m.draw_particles(snap);
   m.draw_tank(snap.roll_deg, m.set.max_roll_deg != 0 || snap.roll_deg != 0);  // no pivot for a still tank
   m.draw_gravity(snap.roll_deg);
+  m.draw_scale_bar();
   m.draw_header(snap);
   m.draw_panel(snap);
   if (m.set.probe_strip && probes) m.draw_strip(snap, *probes);
@@ -312,6 +394,8 @@ const Image& FrameRenderer::render(const Snapshot& snap, const ProbeTable* probe
 
 Point FrameRenderer::to_pixel(double x, double y, double roll_deg) const { return impl_->to_pixel(x, y, roll_deg); }
 double FrameRenderer::scale() const { return impl_->scale; }
+double FrameRenderer::scale_bar_length() const { return impl_->scale_bar_length(); }
+std::string FrameRenderer::scale_bar_label() const { return impl_->scale_bar_label(); }
 const Palette& FrameRenderer::palette() const { return impl_->pal; }
 
 }  // namespace slosh::render

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "canvas.h"
+#include "colormap.h"
 #include "probe_table.h"
 #include "snapshot.h"
 
@@ -18,6 +19,11 @@ struct Range {
   double lo = 0, hi = 1;
 };
 
+// The fluid's pressure and the speed are drawn with viridis; the solid's von Mises stress with
+// YlOrRd, light where the stress is small (never black) and of another hue than the fluid.
+constexpr ColorMap kFluidMap = ColorMap::Viridis;
+constexpr ColorMap kStressMap = ColorMap::YlOrRd;
+
 // Everything the renderer needs; filled from run.json by the app. The ranges are fixed so frames
 // of one run, and of runs compared side by side, share a scale.
 struct RenderSettings {
@@ -26,7 +32,7 @@ struct RenderSettings {
   int width = 1280, height = 720;  // pixels (the video pads odd sizes to even)
   int fps = 30;
   Range pressure_range{0, 1500};  // Pa
-  Range stress_range{0, 2e5};     // Pa, von Mises
+  Range stress_range{0, 1e5};     // Pa, von Mises
   Range speed_range{0, 0.5};      // m/s
   std::string scene_name = "scene";
   double tank_width = 0.609, tank_height = 0.345;  // m, inner size
@@ -67,6 +73,9 @@ class FrameRenderer {
   Point to_pixel(double x, double y, double roll_deg) const;
   // Pixels per metre of the scene view.
   double scale() const;
+  // Length of the scale bar (m, 1, 2 or 5 times a power of ten) and its label ("10 cm").
+  double scale_bar_length() const;
+  std::string scale_bar_label() const;
   const Palette& palette() const;
 
  private:

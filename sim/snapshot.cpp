@@ -1,5 +1,6 @@
 #include "snapshot.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <cmath>
@@ -208,6 +209,25 @@ std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
     entries.emplace_back(std::stod(attribute(line, "timestep")), attribute(line, "file"));
   }
   return entries;
+}
+
+void fill_hydrostatic_pressure(Snapshot& snap, double density, double gravity) {
+  ParticleState& s = snap.state;
+  // columns of width one spacing; the set-up lattice puts one particle column in each
+  std::map<long, double> top;  // column -> surface height, m
+  const auto column = [&](Eigen::Index i) {
+    const double h = s.spacing[i] > 0 ? s.spacing[i] : 1.0;
+    return static_cast<long>(std::floor(s.x(0, i) / h));
+  };
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    if (s.kind[static_cast<std::size_t>(i)] != Kind::Fluid) continue;
+    const double surface = s.x(1, i) + 0.5 * s.spacing[i];
+    auto [it, fresh] = top.emplace(column(i), surface);
+    if (!fresh) it->second = std::max(it->second, surface);
+  }
+  for (Eigen::Index i = 0; i < s.size(); ++i)
+    if (s.kind[static_cast<std::size_t>(i)] == Kind::Fluid)
+      s.p[i] = density * gravity * std::max(0.0, top[column(i)] - s.x(1, i));
 }
 
 }  // namespace slosh

@@ -24,4 +24,10 @@ Snapshot read_vtp(const std::string& path);
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries);
 std::vector<std::pair<double, std::string>> read_pvd(const std::string& path);
 
+// The still fluid's hydrostatic pressure p = density * gravity * (h - y) on the fluid particles of
+// a state that has not been through a pressure solve yet (the first snapshot, t = 0): h is the top
+// of the particle's column of fluid (the highest fluid particle within half a spacing in x, plus
+// half its spacing). Other particles keep their pressure.
+void fill_hydrostatic_pressure(Snapshot& snap, double density, double gravity);
+
 }  // namespace slosh

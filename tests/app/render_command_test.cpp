@@ -30,7 +30,7 @@ TEST(RenderCommand, DefaultsWhenRenderKeysAreAbsent) {
   EXPECT_EQ(s.field, slosh::render::Field::Pressure);
   EXPECT_EQ(s.frame, slosh::render::ViewFrame::Lab);
   EXPECT_DOUBLE_EQ(s.pressure_range.hi, 1500);
-  EXPECT_DOUBLE_EQ(s.stress_range.hi, 2e5);
+  EXPECT_DOUBLE_EQ(s.stress_range.hi, 1e5);
   EXPECT_DOUBLE_EQ(s.speed_range.hi, 0.5);
   EXPECT_EQ(s.scene_name, "tank A");
   EXPECT_DOUBLE_EQ(s.tank_width, 0.609);

@@ -1,7 +1,14 @@
-// The probes.csv format of the run driver (DESIGN.md section 4).
+// The probes.csv format of the run driver (DESIGN.md section 4) and what short runs write.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
 
 #include "run_driver.h"
+#include "snapshot.h"
 
 using slosh::app::probes_header;
 using slosh::app::probes_row;
@@ -28,4 +35,56 @@ TEST(ProbesCsv, MissingValuesAreEmptyCells) {
   p.tip_dy = -0.001;
   p.front_x = 0.3;
   EXPECT_EQ(probes_row(p, 0, true), "0,1.5,0.012,-0.001,0.01,-0.01,1034.5,3,0.25,0.3");
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A short run of a scene in-process into a fresh temporary directory (removed afterwards).
+class ShortRun : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("slosh_run_driver_" + std::string(info->name()) + "_" +
+                                        std::to_string(::getpid()));
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  int run(const std::string& scene, const std::vector<std::string>& sets) {
+    const slosh::app::LoadedScene loaded =
+        slosh::app::load_scene(std::string(SLOSH_SOURCE_DIR) + "/scenes/" + scene, sets);
+    slosh::app::RunOptions options;
+    options.out_dir = dir_.string();
+    options.checkpoint_every_s = 0;
+    std::ostringstream log;
+    const int rc = slosh::app::run_scene(loaded, options, log);
+    EXPECT_EQ(rc, 0) << log.str();
+    return rc;
+  }
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(ShortRun, FirstSnapshotCarriesTheHydrostaticPressure) {
+  ASSERT_EQ(run("hydrostatic.json", {"time.end=0.002", "output.snapshot_interval=0.001"}), 0);
+  const slosh::Snapshot first = slosh::read_vtp((dir_ / "snapshots" / "particles_000000.vtp").string());
+  const slosh::ParticleState& s = first.state;
+  const auto fluid = [&](Eigen::Index i) { return s.kind[static_cast<std::size_t>(i)] == slosh::Kind::Fluid; };
+  double top = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i)
+    if (fluid(i)) top = std::max(top, s.x(1, i) + 0.5 * s.spacing[i]);
+  EXPECT_NEAR(top, 0.115, 0.004);  // the oil layer of base_tank.json
+  double worst = 0, p_max = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    if (!fluid(i)) continue;
+    worst = std::max(worst, std::abs(s.p[i] - 917 * 9.81 * (top - s.x(1, i))));
+    p_max = std::max(p_max, s.p[i]);
+  }
+  EXPECT_LT(worst, 0.01);  // float storage of ~1000 Pa
+  EXPECT_GT(p_max, 1000);  // the bottom row: about 1035 Pa, not 0
+  // the later snapshots carry what the solver computed
+  const slosh::Snapshot second = slosh::read_vtp((dir_ / "snapshots" / "particles_000001.vtp").string());
+  EXPECT_GT(second.t, 0);
 }

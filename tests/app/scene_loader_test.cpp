@@ -96,7 +96,7 @@ TEST_F(Loader, DefaultsFilledAndConsistentWithSceneDesc) {
   EXPECT_EQ(r["render"]["height"], 720);
   EXPECT_EQ(r["render"]["fps"], 30);
   EXPECT_EQ(r["render"]["pressure_range"], json::array({0.0, 1500.0}));
-  EXPECT_EQ(r["render"]["stress_range"], json::array({0.0, 2e5}));
+  EXPECT_EQ(r["render"]["stress_range"], json::array({0.0, 1e5}));
   EXPECT_EQ(r["render"]["speed_range"], json::array({0.0, 0.5}));
 
   // the SceneDesc the solver gets: the given values, SceneDesc's defaults elsewhere

@@ -1,6 +1,7 @@
 // Colour maps against the published matplotlib / BIDS tables, and the chart tick helpers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "chart.h"
@@ -31,6 +32,24 @@ TEST(ColorMap, InfernoEndsAndMiddle) {
   expect_rgb(sample(ColorMap::Inferno, 1.0), 0.988362f, 0.998364f, 0.644924f, 1e-6f);
   expect_rgb(sample(ColorMap::Inferno, 128.0 / 255.0), 0.735683f, 0.215906f, 0.330245f, 1e-6f);
   expect_rgb(sample(ColorMap::Inferno, 100.0 / 255.0), 0.565854f, 0.143567f, 0.408258f, 1.0f / 255);
+}
+
+TEST(ColorMap, YlOrRdIsColorBrewersNineClassesAndNeverDark) {
+  // ColorBrewer YlOrRd-9: #ffffcc ... #fd8d3c (middle) ... #800026
+  expect_rgb(sample(ColorMap::YlOrRd, 0.0), 1.0f, 1.0f, 204 / 255.f, 1e-6f);
+  expect_rgb(sample(ColorMap::YlOrRd, 0.5), 253 / 255.f, 141 / 255.f, 60 / 255.f, 1e-6f);
+  expect_rgb(sample(ColorMap::YlOrRd, 1.0), 128 / 255.f, 0.0f, 38 / 255.f, 1e-6f);
+  expect_rgb(sample(ColorMap::YlOrRd, 0.0625), 1.0f, 246 / 255.f, 182 / 255.f, 1e-6f);  // between
+  // lightness falls along the map, and even its end is a red, not black: 20-80 % of the stress
+  // range reads as light orange to red
+  double last = 2;
+  for (int i = 0; i <= 100; ++i) {
+    const Rgb c = sample(ColorMap::YlOrRd, i / 100.0);
+    const double luma = 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+    EXPECT_LT(luma, last + 1e-4) << "at " << i;
+    EXPECT_GT(std::max({c.r, c.g, c.b}), 0.5f) << "at " << i;
+    last = luma;
+  }
 }
 
 TEST(ColorMap, ClampsOutsideTheRangeAndNaN) {

@@ -71,7 +71,7 @@ RenderSettings small_settings(ViewFrame frame, Field field) {
 const std::vector<Spot> kSpots = {
     {0.025, 0.05, Kind::Fluid, 750, 0, 0.25},   // mid of the pressure range
     {0.075, 0.05, Kind::Fluid, 1500, 0, 0.5},   // top of it
-    {0.025, 0.08, Kind::Solid, 0, 2e5, 0.0},    // top of the stress range
+    {0.025, 0.08, Kind::Solid, 0, 1e5, 0.0},    // top of the stress range
     {0.075, 0.08, Kind::Solid, 0, 0, 0.0, 1},   // broken bond marker around it
     {0.050, 0.02, Kind::Wall},
     {0.050, 0.05, Kind::Dummy},                 // not drawn
@@ -88,8 +88,8 @@ TEST(Frame, PressureColoursAtParticleCentresAndBackgroundElsewhere) {
   const auto at = [&](double x, double y) { return r.to_pixel(x, y, 0.0); };
   EXPECT_TRUE(has_color(img, at(0.025, 0.05), Color(sample(ColorMap::Viridis, 0.5))));
   EXPECT_TRUE(has_color(img, at(0.075, 0.05), Color(sample(ColorMap::Viridis, 1.0))));
-  EXPECT_TRUE(has_color(img, at(0.025, 0.08), Color(sample(ColorMap::Inferno, 1.0))));  // solid: stress
-  EXPECT_TRUE(has_color(img, at(0.075, 0.08), Color(sample(ColorMap::Inferno, 0.0))));
+  EXPECT_TRUE(has_color(img, at(0.025, 0.08), Color(sample(kStressMap, 1.0))));  // solid: stress
+  EXPECT_TRUE(has_color(img, at(0.075, 0.08), Color(sample(kStressMap, 0.0))));
   EXPECT_TRUE(has_color(img, at(0.050, 0.02), pal.wall));
   EXPECT_TRUE(has_color(img, at(0.050, 0.05), pal.background));  // the dummy
   EXPECT_TRUE(has_color(img, at(0.050, 0.08), pal.background));
@@ -106,7 +106,7 @@ TEST(Frame, StressAndSpeedFields) {
     FrameRenderer r(small_settings(ViewFrame::Tank, Field::Stress));
     const Image& img = r.render(snap, nullptr);
     EXPECT_TRUE(has_color(img, r.to_pixel(0.025, 0.05, 0), r.palette().fluid_plain));
-    EXPECT_TRUE(has_color(img, r.to_pixel(0.025, 0.08, 0), Color(sample(ColorMap::Inferno, 1.0))));
+    EXPECT_TRUE(has_color(img, r.to_pixel(0.025, 0.08, 0), Color(sample(kStressMap, 1.0))));
   }
   {
     FrameRenderer r(small_settings(ViewFrame::Tank, Field::Speed));
