@@ -157,7 +157,7 @@ bool write_run_page(const std::string& run_dir) {
               "</code> (" + html_escape(run["build"].value("compiler", std::string("?"))) + ", " +
               html_escape(run["build"].value("build_type", std::string("?"))) + ").</p>\n";
     html += links(dir, {"run.json", "probes.csv", "probes.json", "snapshots/particles.pvd", "video.mp4",
-                        "frames/frame_000000.png", "run.log", "ffmpeg.log"});
+                        "video.gif", "frames/frame_000000.png", "run.log", "ffmpeg.log"});
     html += "</body>\n</html>\n";
     return write_page(dir, html);
   } catch (const std::exception&) {

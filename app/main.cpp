@@ -33,8 +33,8 @@ constexpr const char* kNoRenderer =
     "or video. Install libosmesa6-dev libglm-dev libstb-dev ffmpeg and rebuild.";
 
 #ifdef SLOSH_HAVE_RENDER
-int render(const std::string& run_dir, const std::string& field, const std::string& frame) {
-  slosh::RenderRequest request;
+int render(const std::string& run_dir, const std::string& field, const std::string& frame,
+           slosh::RenderRequest request = {}) {
   if (!field.empty()) request.field = field;
   if (!frame.empty()) request.frame = frame;
   return slosh::render_run(run_dir, request);
@@ -110,6 +110,22 @@ int slosh_main(int argc, char** argv) {
       ->check(CLI::IsMember({"lab", "tank"}))
       ->type_name("FRAME");
 
+  bool gif = false;
+  int gif_width = 640;
+  double gif_fps = 15;
+  rend->add_flag("--gif", gif,
+                 "also write video.gif for slides (ffmpeg, one palette for the animation, looping)");
+  rend->add_option("--gif-width", gif_width, "width of video.gif in pixels (narrower frames keep theirs)")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 16384))
+      ->type_name("PX");
+  rend->add_option("--gif-fps", gif_fps,
+                   "frames per second of video.gif at most: every k-th frame, k = round(render.fps / "
+                   "this)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 100.0))
+      ->type_name("F");
+
   CLI::App* schema = app.add_subcommand("schema", "print every scene key as a Markdown table");
   schema->group("");  // a maintenance tool for scenes/README.md, kept out of the help
   const slosh::app::BatchCommands batch(app);  // slosh compare, slosh sweep
@@ -141,7 +157,11 @@ int slosh_main(int argc, char** argv) {
 
   if (*rend) {
 #ifdef SLOSH_HAVE_RENDER
-    return render(run_dir, field, frame);
+    slosh::RenderRequest request;
+    request.gif = gif;
+    request.gif_width = gif_width;
+    request.gif_fps = gif_fps;
+    return render(run_dir, field, frame, request);
 #else
     std::cerr << "slosh: " << kNoRenderer << '\n';
     return 1;

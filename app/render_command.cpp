@@ -125,9 +125,12 @@ int render_run(const std::string& run_dir, const RenderRequest& req) {
   render::RunRenderOptions options;
   options.video = req.video;
   options.ffmpeg = req.ffmpeg;
+  options.gif = req.gif;
+  options.gif_options.width = req.gif_width;
+  options.gif_options.fps = req.gif_fps;
   const bool tty = isatty(STDERR_FILENO) != 0;
   if (req.progress)
-    options.progress = [tty, video = req.video](int done, int total) {
+    options.progress = [tty, video = req.video, gif = req.gif](int done, int total) {
       // a live counter on a terminal, about ten lines in a log
       if (tty) {
         std::fprintf(stderr, "\rrendering frames %d/%d", done, total);
@@ -136,6 +139,7 @@ int render_run(const std::string& run_dir, const RenderRequest& req) {
         std::fprintf(stderr, "rendering frames %d/%d\n", done, total);
       }
       if (done == total && video) std::fprintf(stderr, "encoding video.mp4 (ffmpeg, libx264)\n");
+      if (done == total && gif) std::fprintf(stderr, "encoding video.gif (ffmpeg, palette)\n");
     };
   const render::RunRenderResult result = render::render_run_directory(run_dir, settings, options);
   for (const std::string& w : result.warnings) std::cerr << "slosh render: warning: " << w << "\n";
@@ -146,6 +150,7 @@ int render_run(const std::string& run_dir, const RenderRequest& req) {
   if (req.progress) {
     std::cerr << "slosh render: " << result.frames << " frames in " << (fs::path(run_dir) / "frames").string();
     if (req.video) std::cerr << ", video " << (fs::path(run_dir) / "video.mp4").string();
+    if (req.gif) std::cerr << ", " << (fs::path(run_dir) / "video.gif").string();
     std::cerr << "\n";
   }
   app::write_run_page(run_dir);  // now with the video and plots

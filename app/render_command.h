@@ -15,6 +15,9 @@ struct RenderRequest {
   std::optional<std::string> field;  // "pressure" | "stress" | "speed"; overrides scene.render.field
   std::optional<std::string> frame;  // "lab" | "tank"; overrides scene.render.frame
   bool video = true;                 // false: frames and plots only
+  bool gif = false;                  // also video.gif (slides): every k-th frame, palette per file
+  int gif_width = 640;               // pixels (frames narrower keep their width)
+  double gif_fps = 15;               // frames per second at most
   bool progress = true;              // frames done / total on stderr
   std::string ffmpeg = "ffmpeg";     // program looked up in PATH
 };

@@ -148,6 +148,10 @@ RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings 
     const VideoResult v = encode_video(run_dir, settings.fps, options.ffmpeg);
     if (v.status != VideoResult::Status::Ok) return fail(4, v.message);
   }
+  if (options.gif) {
+    const VideoResult v = encode_gif(run_dir, settings.fps, options.gif_options, options.ffmpeg);
+    if (v.status != VideoResult::Status::Ok) return fail(4, v.message);
+  }
   return result;
 }
 

@@ -1,5 +1,5 @@
 // Renders a whole run directory: snapshots -> frames/frame_%06d.png, probes -> plots/*.png,
-// frames -> video.mp4. The app fills RenderSettings from run.json and prints the messages.
+// frames -> video.mp4 (and video.gif). The app fills RenderSettings from run.json and prints the messages.
 #pragma once
 
 #include <functional>
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "frame_renderer.h"
+#include "video.h"
 
 namespace slosh::render {
 
@@ -19,6 +20,8 @@ struct RunRenderResult {
 
 struct RunRenderOptions {
   bool video = true;
+  bool gif = false;  // also video.gif (encode_gif), for slides
+  GifOptions gif_options;
   bool plots = true;
   std::string ffmpeg = "ffmpeg";  // looked up in PATH
   // called after each frame with (frames done, total)

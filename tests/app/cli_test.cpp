@@ -9,6 +9,7 @@
 #include <string>
 
 #include "app/shell_command.h"
+#include "render/gif_info.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -251,7 +252,12 @@ TEST_F(Cli, RunRendersFramesAndVideo) {
   EXPECT_EQ(json::parse(read(out / "run.json"))["outputs"]["render"], "ok");
 
   // render again, another field, in the tank frame
-  const Result again = slosh("render " + quote(out.string()) + " --field speed --frame tank");
+  const Result again = slosh("render " + quote(out.string()) + " --field speed --frame tank --gif --gif-width 80");
   EXPECT_EQ(again.status, 0) << again.output;
+  const gif_test::GifInfo gif = gif_test::read_gif_info((out / "video.gif").string());
+  EXPECT_TRUE(gif.valid);
+  EXPECT_EQ(gif.width, 80);
+  EXPECT_EQ(gif.height, 45);
+  EXPECT_EQ(slosh("render " + quote(out.string()) + " --gif-width 5").status, 2);
 }
 #endif

@@ -14,6 +14,7 @@
 
 #include "probe_table.h"
 #include "run_renderer.h"
+#include "gif_info.h"
 #include "tiny_run.h"
 
 extern char** environ;
@@ -91,6 +92,45 @@ TEST(RunRender, StrangeDirectoryNameRendersFramesPlotsAndVideo) {
   EXPECT_NE(out.find("pix_fmt=yuv420p"), std::string::npos) << out;
   EXPECT_NE(out.find("width=322"), std::string::npos) << out;  // padded to even
   EXPECT_NE(out.find("height=182"), std::string::npos) << out;
+}
+
+TEST(RunRender, GifHasEveryKthFrameAtTheGifWidth) {
+  if (!have("ffmpeg")) GTEST_SKIP() << "ffmpeg not installed";
+  const slosh::testing::ScopedDir tmp("gif 'q' $(x) 100%");
+  const std::string dir = tmp.path();
+  slosh::testing::make_tiny_run(dir, 7);
+  RunRenderOptions opt;
+  opt.video = false;
+  opt.plots = false;
+  opt.gif = true;
+  opt.gif_options.width = 160;
+  opt.gif_options.fps = 5;  // the frames are at 10 per second: every second one
+  ASSERT_EQ(render_run_directory(dir, tiny_settings(320, 180), opt).code, 0);
+  EXPECT_FALSE(fs::exists(fs::path(dir) / "video.mp4"));
+  const gif_test::GifInfo g = gif_test::read_gif_info(dir + "/video.gif");
+  ASSERT_TRUE(g.valid);
+  EXPECT_EQ(g.width, 160);
+  EXPECT_EQ(g.height, 90);
+  EXPECT_EQ(g.frames, 4);  // frames 0, 2, 4, 6
+  EXPECT_TRUE(g.loops);
+  for (int d : g.delays_cs) EXPECT_EQ(d, 20);  // 5 per second
+
+  // a width above the frames' keeps theirs; a rate above the video's keeps every frame
+  opt.gif_options.width = 640;
+  opt.gif_options.fps = 30;
+  ASSERT_EQ(render_run_directory(dir, tiny_settings(320, 180), opt).code, 0);
+  const gif_test::GifInfo all = gif_test::read_gif_info(dir + "/video.gif");
+  EXPECT_EQ(all.width, 320);
+  EXPECT_EQ(all.height, 180);
+  EXPECT_EQ(all.frames, 7);
+}
+
+TEST(RunRender, GifFrameStep) {
+  EXPECT_EQ(gif_frame_step(30, 15), 2);
+  EXPECT_EQ(gif_frame_step(30, 10), 3);
+  EXPECT_EQ(gif_frame_step(30, 12), 3);  // round(2.5) away from zero
+  EXPECT_EQ(gif_frame_step(30, 30), 1);
+  EXPECT_EQ(gif_frame_step(10, 15), 1);
 }
 
 TEST(RunRender, RerenderWithFewerSnapshotsDropsStaleFrames) {
