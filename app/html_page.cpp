@@ -14,14 +14,19 @@ using nlohmann::json;
 
 namespace {
 
+constexpr int kReloadSeconds = 5;
+
 const char* kStyle =
     "body{font-family:sans-serif;max-width:1300px;margin:1em auto;padding:0 1em;color:#222}"
     "table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:2px 8px;"
     "text-align:left;font-size:90%}th{background:#f2f2f2}img,video{max-width:100%;display:block;"
     "margin:0.5em 0}code{background:#f4f4f4}";
 
-std::string head(const std::string& title) {
-  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
+// reload_s > 0: the page reloads itself every reload_s seconds (a run that is still going)
+std::string head(const std::string& title, int reload_s = 0) {
+  const std::string reload =
+      reload_s > 0 ? "<meta http-equiv=\"refresh\" content=\"" + std::to_string(reload_s) + "\">\n" : "";
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n" + reload + "<title>" +
          html_escape(title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n<h1>" +
          html_escape(title) + "</h1>\n";
 }
@@ -72,10 +77,16 @@ std::string summary_cells(const json& s) {
   return row;
 }
 
-std::string media(const fs::path& dir) {
+// live: the run is still going: its latest frame (live.png, `version` busts the browser's cache)
+// instead of a video
+std::string media(const fs::path& dir, bool live = false, long version = 0) {
   std::string out;
   std::error_code ec;
-  if (fs::is_regular_file(dir / "video.mp4", ec))
+  if (live) {
+    if (fs::is_regular_file(dir / "live.png", ec))
+      out += "<h2>Latest frame</h2>\n<img src=\"live.png?v=" + std::to_string(version) +
+             "\" alt=\"the latest snapshot\">\n";
+  } else if (fs::is_regular_file(dir / "video.mp4", ec))
     out += "<h2>Video</h2>\n<video src=\"video.mp4\" controls muted preload=\"auto\"></video>\n";
   std::vector<std::string> plots;
   if (fs::is_directory(dir / "plots", ec))
@@ -84,7 +95,8 @@ std::string media(const fs::path& dir) {
   std::sort(plots.begin(), plots.end());
   if (!plots.empty()) out += "<h2>Plots</h2>\n";
   for (const std::string& p : plots)
-    out += "<img src=\"plots/" + html_escape(p) + "\" alt=\"" + html_escape(p) + "\">\n";
+    out += "<img src=\"plots/" + html_escape(p) + (live ? "?v=" + std::to_string(version) : std::string()) +
+           "\" alt=\"" + html_escape(p) + "\">\n";
   return out;
 }
 
@@ -131,18 +143,33 @@ bool write_run_page(const std::string& run_dir) {
     const json run = json::parse(in, nullptr, false);
     if (!run.is_object() || !run.contains("scene")) return false;
     const json& scene = run["scene"];
-    std::string html = head("slosh run: " + scene.value("name", std::string("scene")));
+    // still going: simulating, or simulated and waiting for its frames and video
+    const std::string status = run.value("status", std::string("?"));
+    const json outputs = run.value("outputs", json::object());
+    const bool live = status == "running" || (status == "ok" && outputs.is_object() &&
+                                              outputs.value("render", std::string()) == "pending");
+    std::string html = head("slosh run: " + scene.value("name", std::string("scene")), live ? kReloadSeconds : 0);
     if (scene.contains("description") && scene["description"].is_string())
       html += "<p>" + html_escape(scene["description"].get<std::string>()) + "</p>\n";
     html += "<p>Status: <b>" + html_escape(run.value("status", std::string("?"))) + "</b>";
     if (run.contains("error") && run["error"].is_string())
       html += " &mdash; " + html_escape(run["error"].get<std::string>());
     if (run.contains("timing"))
-      html += ". " + number(run["timing"].value("simulated_s", json()), 1, 3) + " s simulated in " +
+      html += ". " + number(run.value("timing", json::object()).value("simulated_s", json()), 1, 3) + " s simulated in " +
               number(run["timing"].value("wall_s", json()), 1, 1) + " s of wall time, " +
               html_escape(run["timing"].value("steps", json()).dump()) + " steps";
     html += ".</p>\n";
-    html += media(dir);
+    if (live) {
+      html += "<p><i>The run is still going";
+      if (status == "running" && scene.contains("time") && scene["time"].is_object())
+        html += " (t = " + number(run.value("timing", json::object()).value("simulated_s", json()), 1, 3) + " of " +
+                number(scene["time"].value("end", json()), 1, 3) + " s)";
+      if (status == "ok") html += " (drawing the frames and the video)";
+      html += ": this page reloads itself every " + std::to_string(kReloadSeconds) +
+              " s until it has ended.</i></p>\n";
+    }
+    const json timing = run.value("timing", json::object());
+    html += media(dir, live, timing.is_object() ? timing.value("steps", 0L) : 0L);
     html += "<h2>Summary figures</h2>\n<table><tr>" + summary_rows_header() + "</tr>\n<tr>" +
             summary_cells(run.value("summary", json())) + "</tr></table>\n";
     html += "<h2>Scene parameters</h2>\n<p>The resolved scene (defaults filled, <code>extends</code> "

@@ -10,7 +10,9 @@
 namespace slosh::app {
 
 // DIR/index.html from DIR/run.json and the files beside it. Returns false (and writes nothing)
-// when run.json cannot be read; never throws.
+// when run.json cannot be read; never throws. While the run goes (status "running", or "ok" with
+// outputs.render "pending") the page reloads itself every 5 s (a meta refresh, still no script)
+// and shows the latest frame (DIR/live.png) and the plots so far instead of the video.
 bool write_run_page(const std::string& run_dir);
 
 // DIR/index.html of a compare or sweep from its summary document (DIR/<kind>.json).

@@ -6,12 +6,14 @@
 #include <cmath>
 #include <csignal>
 #include <exception>
+#include <memory>
 #include <iostream>
 #include <new>
 #include <string>
 #include <vector>
 
 #include "batch_cli.h"
+#include "preview.h"
 #include "run_driver.h"
 #include "scene_loader.h"
 #include "thread_policy.h"
@@ -90,6 +92,11 @@ int slosh_main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber)
       ->type_name("MIN");
+  bool preview = false;
+  run->add_flag("--preview", preview,
+                "a quick look: the scene coarser (resolution.l0 doubled, or x1.75, x1.5, x1.25 where "
+                "a solid needs it; time.dt_max with it; solids three particles across) and 640 px frames, "
+                "into out/<scene name>-preview by default; run.json \"preview\" lists the changes");
   run->add_flag("--resume", resume,
                 "continue the run in DIR from its checkpoint, as if it had not stopped (the same "
                 "scene and --set values; a later time.end extends a finished run)");
@@ -169,8 +176,20 @@ int slosh_main(int argc, char** argv) {
   }
 
   slosh::app::LoadedScene scene;
+  slosh::app::PreviewPlan preview_plan;
   try {
     scene = slosh::app::load_scene(scene_file, sets);
+    if (preview) {
+      preview_plan = slosh::app::plan_preview(scene);
+      std::vector<std::string> all = sets;
+      all.insert(all.end(), preview_plan.sets.begin(), preview_plan.sets.end());
+      scene = slosh::app::load_scene(scene_file, all);
+      if (out_dir.empty()) out_dir = slosh::app::default_preview_dir(scene);
+      std::cerr << "slosh: preview:";
+      for (const std::string& set : preview_plan.sets) std::cerr << " " << set;
+      if (preview_plan.sets.empty()) std::cerr << " nothing to coarsen";
+      std::cerr << '\n';
+    }
   } catch (const slosh::app::SceneError& e) {
     std::cerr << "slosh: " << e.what() << '\n';
     return slosh::app::kExitBadInput;
@@ -189,9 +208,14 @@ int slosh_main(int argc, char** argv) {
   options.progress_tty = isatty(STDERR_FILENO) != 0;
   options.checkpoint_every_s = 60 * checkpoint_min;
   options.resume = resume;
+  if (preview) options.preview = preview_plan.record;
   if (!no_render) {
 #ifdef SLOSH_HAVE_RENDER
     options.render = [](const std::string& dir) { return render(dir, "", ""); };
+    options.live = [live = std::make_shared<slosh::LiveRenderer>()](const std::string& dir,
+                                                                    const std::string& snapshot) {
+      live->update(dir, snapshot);
+    };
 #else
     std::cerr << "slosh: " << kNoRenderer << " Writing the snapshots only.\n";
 #endif

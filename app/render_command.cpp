@@ -14,6 +14,9 @@
 #include <stdexcept>
 
 #include "html_page.h"
+#include "image.h"
+#include "probe_table.h"
+#include "snapshot.h"
 #include "run_renderer.h"
 
 namespace slosh {
@@ -92,6 +95,48 @@ render::RenderSettings render_settings_from_run_json(const json& run, const Rend
   if (!frame.empty() && !render::parse_view_frame(frame, set.frame))
     throw std::invalid_argument("frame \"" + frame + "\" (scene.render.frame / --frame) must be lab or tank");
   return set;
+}
+
+struct LiveRenderer::Impl {
+  render::RenderSettings settings;
+  std::unique_ptr<render::FrameRenderer> renderer;
+  render::PngWriter png;
+};
+
+LiveRenderer::LiveRenderer() : impl_(std::make_unique<Impl>()) {}
+LiveRenderer::~LiveRenderer() = default;
+
+void LiveRenderer::update(const std::string& run_dir, const std::string& snapshot) {
+  namespace fs = std::filesystem;
+  const fs::path dir(run_dir);
+  Impl& m = *impl_;
+  if (!m.renderer) {
+    std::ifstream in(dir / "run.json");
+    if (!in) throw std::runtime_error("cannot read " + (dir / "run.json").string());
+    m.settings = render_settings_from_run_json(json::parse(in), {});
+    m.renderer = std::make_unique<render::FrameRenderer>(m.settings);
+  }
+  ProbeTable probes;
+  bool have_probes = false;
+  try {
+    probes = read_probe_csv((dir / "probes.csv").string());
+    have_probes = probes.column("t") != nullptr;
+  } catch (const std::exception&) {
+    // a row being written: the strip waits for the next update
+  }
+  const Snapshot snap = read_vtp(snapshot);
+  const fs::path tmp = dir / "live.png.tmp";
+  m.png.write(tmp.string(), m.renderer->render(snap, have_probes ? &probes : nullptr));
+  fs::rename(tmp, dir / "live.png");
+  if (have_probes) {
+    // drawn beside plots/ and moved in, so the page never shows half a plot
+    const fs::path staging = dir / "plots.tmp";
+    const std::vector<std::string> written = render::write_probe_plots(
+        probes, staging.string(), m.settings.scene_name, 1200, 600, m.settings.font_path);
+    fs::create_directories(dir / "plots");
+    for (const std::string& f : written) fs::rename(f, dir / "plots" / fs::path(f).filename());
+    fs::remove_all(staging);
+  }
 }
 
 int render_run(const std::string& run_dir, const RenderRequest& req) {

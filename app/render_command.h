@@ -2,6 +2,7 @@
 // renderer's settings and renders frames, plots and the video of a run directory.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -27,6 +28,22 @@ struct RenderRequest {
 // Returns 0 ok, 2 bad input (missing run dir, run.json, snapshots, bad render keys: the message
 // names the file and key), 4 ffmpeg missing or failed (the frames are kept).
 int render_run(const std::string& run_dir, const RenderRequest& req = {});
+
+// The latest frame and the probe plots of a run that is still going (RunOptions::live): draws
+// the given snapshot into RUN_DIR/live.png and the plots of probes.csv so far into RUN_DIR/plots/
+// (both written to a temporary file and renamed, so a browser never reads half a PNG). The
+// settings come from RUN_DIR/run.json at the first call; the renderer is kept between calls.
+// Throws std::runtime_error (or std::invalid_argument for bad render keys).
+class LiveRenderer {
+ public:
+  LiveRenderer();
+  ~LiveRenderer();
+  void update(const std::string& run_dir, const std::string& snapshot);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // run.json -> settings: scene.name, scene.tank.width/height, scene.tank.motion.amplitude_deg and
 // the optional scene.render keys field, frame, width, height, fps, pressure_range,

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <new>
 #include <optional>
@@ -162,6 +163,7 @@ struct RunRecord {
   std::vector<std::string> warnings;
   std::string render = "pending";
   json invocation;          // run_info.h
+  json preview = nullptr;   // preview.h: what --preview changed
   json summary = nullptr;   // summary.h, once the run ended
   double render_wall_s = 0;
 
@@ -184,6 +186,7 @@ struct RunRecord {
                      {"correction", stages.correction}}},
                    {"render_s", render_wall_s}};
     j["invocation"] = invocation;
+    j["preview"] = preview;
     j["summary"] = summary;
     // wall counts the dummy particles behind the walls too; dummy says how many of them
     j["particles"] = {{"fluid", counts.fluid},
@@ -287,6 +290,7 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
       if (!kept) fs::remove(entry);
     }
     if (!options.resume) fs::remove(ck_path);  // an earlier run's, not this one's
+    fs::remove(dir / "live.png");  // an earlier run's latest frame
   } catch (const fs::filesystem_error& e) {
     log << "slosh: cannot create the run directory " << dir << ": " << e.what() << '\n';
     return kExitBadInput;
@@ -297,6 +301,7 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   rec.scene_file = scene.file;
   rec.threads = options.threads;
   rec.invocation = run_invocation(options.command_line, options.sets, options.threads);
+  rec.preview = options.preview.is_null() ? json(nullptr) : options.preview;
   rec.counts = sim->counts();
   rec.n0 = sim->n0();
   rec.lambda = sim->lambda();
@@ -360,6 +365,22 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     log << "slosh: resuming at t = " << number(sim->time()) << " s (step " << sim->steps()
         << ") from " << ck_path.string() << '\n';
   Progress progress(sim->time(), t_end, options.progress_tty, log);
+  double next_live = 0;  // wall s
+  bool live_failed = false;
+  auto live_update = [&] {
+    sync();
+    save_record();
+    if (options.live && !live_failed && !series.empty()) {
+      try {
+        options.live(dir.string(), (snap_dir / series.back().second).string());
+      } catch (const std::exception& e) {
+        live_failed = true;  // once: the run matters more than its preview
+        log << "slosh: warning: no live frame (" << e.what() << "); the run goes on\n";
+      }
+    }
+    write_run_page(dir.string());
+    next_live = wall() + options.live_every_s;
+  };
   double next_checkpoint = options.checkpoint_every_s;
   auto save_checkpoint = [&] {
     probe_rows = rec.probe_rows;
@@ -384,6 +405,7 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
       if (!(sim->time() > before))  // a step that does not advance would loop forever
         throw SimulationError("the time step did not advance (dt = " + number(sim->dt()) + " s)");
       emit();
+      if (options.live_every_s > 0 && wall() >= next_live) live_update();
       progress.update(sim->time(), sim->steps());
       if (options.checkpoint_every_s > 0 && wall() >= next_checkpoint) {
         save_checkpoint();
@@ -443,6 +465,10 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   const int rc = options.render(dir.string());
   rec.render_wall_s = std::chrono::duration<double>(Clock::now() - render_start).count();
   rec.render = rc == 0 ? "ok" : "failed (status " + std::to_string(rc) + ")";
+  if (rc == 0) {
+    std::error_code ec;
+    fs::remove(dir / "live.png", ec);  // frames/ has them all now
+  }
   try {
     save_record();
   } catch (const std::exception& e) {

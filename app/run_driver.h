@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "probes.h"
 #include "scene_loader.h"
 
@@ -30,6 +32,14 @@ struct RunOptions {
   // and snapshots cut back to it.
   double checkpoint_every_s = 600;
   bool resume = false;
+  // While the run goes, every live_every_s of wall time (and once at the start): run.json is
+  // brought up to date, live(run_dir, latest snapshot file) is called when set (the latest frame
+  // and the probe plots so far, app/render_command.h) and index.html is rewritten; it reloads
+  // itself until the run has ended. A failing live() is reported once and the run goes on.
+  std::function<void(const std::string& run_dir, const std::string& snapshot)> live;
+  double live_every_s = 5;
+  // run.json "preview" (preview.h): what --preview changed; null for a run of the scene as it is
+  nlohmann::json preview;
 };
 
 // Runs the scene and returns the exit status (ExitStatus, or the render callback's). Progress and

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "run_driver.h"
@@ -51,10 +54,10 @@ class ShortRun : public ::testing::Test {
     fs::remove_all(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  int run(const std::string& scene, const std::vector<std::string>& sets) {
+  int run(const std::string& scene, const std::vector<std::string>& sets,
+          slosh::app::RunOptions options = {}) {
     const slosh::app::LoadedScene loaded =
         slosh::app::load_scene(std::string(SLOSH_SOURCE_DIR) + "/scenes/" + scene, sets);
-    slosh::app::RunOptions options;
     options.out_dir = dir_.string();
     options.checkpoint_every_s = 0;
     std::ostringstream log;
@@ -87,4 +90,28 @@ TEST_F(ShortRun, FirstSnapshotCarriesTheHydrostaticPressure) {
   // the later snapshots carry what the solver computed
   const slosh::Snapshot second = slosh::read_vtp((dir_ / "snapshots" / "particles_000001.vtp").string());
   EXPECT_GT(second.t, 0);
+}
+
+TEST_F(ShortRun, LiveUpdatesWhileTheRunGoesThenAStillPage) {
+  slosh::app::RunOptions options;
+  options.live_every_s = 1e-9;  // at every step
+  int calls = 0;
+  std::string last;
+  options.live = [&](const std::string& dir, const std::string& snapshot) {
+    ++calls;
+    last = snapshot;
+    EXPECT_EQ(dir, dir_.string());
+    EXPECT_TRUE(fs::exists(snapshot)) << snapshot;
+    std::ifstream in(fs::path(dir) / "run.json");
+    const nlohmann::json run = nlohmann::json::parse(in);
+    EXPECT_EQ(run["status"], "running");  // brought up to date before each update
+    EXPECT_GT(run["timing"]["steps"].get<long>(), 0);
+    if (calls == 2) throw std::runtime_error("no OSMesa");  // reported once, the run goes on
+  };
+  ASSERT_EQ(run("hydrostatic.json", {"time.end=0.003", "output.snapshot_interval=0.001"}, options), 0);
+  EXPECT_EQ(calls, 2);
+  EXPECT_NE(last.find("particles_"), std::string::npos);
+  std::ifstream page(dir_ / "index.html");
+  const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(html.find("refresh"), std::string::npos);  // ended: the page stays still
 }
