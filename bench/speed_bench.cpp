@@ -5,6 +5,7 @@
 //   speed-paths    baffle_les at each --l0 over a window, 1 and 2 threads, "today" (explicit
 //                  solid sub-steps, ICCG) against "default" (the scene's defaults)
 //   speed-step     the paper's fixed dt = 3e-5 s against the adaptive step (default paths)
+//   speed-tolerance the CG tolerance (1e-10, 1e-8, 1e-6) against the probes, ICCG, one thread
 //   speed-dambreak dam_break.json at l0 = 2 mm, fixed dt = 1e-4 s, one thread, fluid only
 //   speed-busy     the 4 mm default run with and without another two-thread slosh on the machine
 //   speed-demo     the demo (scenes/baffle_les.json, 6 s, frames and video), default threads
@@ -40,8 +41,9 @@ namespace {
 
 // What "today" means: the explicit solid and the incomplete-Cholesky CG, selected by scene keys.
 const std::vector<std::string> kTodayPaths = {"solids.0.integrator=explicit", "pressure.solver=cg"};
-// the multigrid-preconditioned CG, selectable beside the default ICCG
+// the multigrid-preconditioned CG, selectable beside the default incomplete-Cholesky CG
 const std::string kAmg = "pressure.solver=amg";
+const std::string kIccg = "pressure.solver=cg";
 
 struct Options {
   std::string slosh = SLOSH_BINARY;
@@ -95,7 +97,7 @@ Process run_process(const std::vector<std::string>& args, const fs::path& log) {
 }
 
 struct Probe {
-  std::vector<double> t, tip, wave;
+  std::vector<double> t, tip, wave, p_right;
 };
 
 Probe read_probes(const fs::path& csv) {
@@ -111,7 +113,8 @@ Probe read_probes(const fs::path& csv) {
   auto column = [&](const std::string& n) {
     return static_cast<int>(std::find(names.begin(), names.end(), n) - names.begin());
   };
-  const int ct = column("t"), ctip = column("tip_dx"), cw = column("wave_right");
+  const int ct = column("t"), ctip = column("tip_dx"), cw = column("wave_right"),
+            cp = column("p_right");
   while (std::getline(in, line)) {
     std::vector<std::string> f;
     std::stringstream r(line);
@@ -122,6 +125,7 @@ Probe read_probes(const fs::path& csv) {
     p.t.push_back(num(ct));
     p.tip.push_back(num(ctip));
     p.wave.push_back(num(cw));
+    p.p_right.push_back(num(cp));
   }
   return p;
 }
@@ -151,6 +155,17 @@ double max_difference(const Probe& a, const Probe& b) {
       d = std::max(d, std::abs(a.tip[i] - it->second));
   }
   return d;
+}
+
+// root mean square of a - b over the common rows (both runs write rows at the same times), in %
+// of b's peak-to-peak range
+double rms_difference_percent(const std::vector<double>& a, const std::vector<double>& b) {
+  double sum = 0;
+  long n = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    if (std::isfinite(a[i]) && std::isfinite(b[i])) sum += (a[i] - b[i]) * (a[i] - b[i]), ++n;
+  const double range = 2 * half_range(b);
+  return n > 0 && range > 0 ? 100 * std::sqrt(sum / n) / range : NAN;
 }
 
 struct Result {
@@ -277,8 +292,8 @@ std::string paths_section(Bench& b, const std::string& command) {
   return context("Written by bench/speed_bench.cpp:", command) +
          "`scenes/baffle_les.json` from rest over the window at each spacing, rendering off; "
          "\"today\" adds `--set " + kTodayPaths[0] + " --set " + kTodayPaths[1] +
-         "` (explicit solid sub-steps, ICCG), \"default\" runs the scene as it is, \"default + "
-         "AMG\" adds `--set " + kAmg + "`; the rows of a spacing one after the other on the same "
+         "` (explicit solid sub-steps, ICCG), \"default\" runs the scene as it is (implicit solid, "
+         "ICCG), \"default + AMG\" adds `--set " + kAmg + "`; the rows of a spacing one after the other on the same "
          "binary. Particles: fluid + wall + dummy (the "
          "PPE's and the lists' particles). ms per step by stage (run.json timing.stages_s), the "
          "step's total from the process's wall time; peak memory from the operating system; "
@@ -319,12 +334,48 @@ std::string step_section(Bench& b, const std::string& command) {
          rows;
 }
 
+// the CG tolerance by its effect on the probes: the default ICCG at 1e-10, 1e-8 and 1e-6 against
+// ICCG at 1e-10, beside AMG-CG at 1e-10 (two solvers at the same tolerance: the round-off floor)
+std::string tolerance_section(Bench& b, const std::string& command) {
+  const double window = 2.0 * b.options().scale;
+  const std::string end = "time.end=" + Bench::fmt(window, 4);
+  std::vector<Result> runs;
+  const std::vector<std::string> tolerances = {"1e-10", "1e-8", "1e-6"};
+  for (const auto& tol : tolerances)
+    runs.push_back(b.run("tolerance-iccg-" + tol, "scenes/baffle_les.json",
+                         {end, kIccg, "pressure.cg_tolerance=" + tol}, 1));
+  const Result amg = b.run("tolerance-amg-1e-10", "scenes/baffle_les.json", {end, kAmg}, 1);
+  const Result& ref = runs.front();
+  std::string rows;
+  auto row = [&](const std::string& label, const Result& r) {
+    rows += "| " + label + " | " + std::to_string(r.steps) + " | " +
+            Bench::fmt(r.ms_per_step("pressure"), 2) + " | " +
+            Bench::fmt(r.ms_per_step("pressure") / ref.ms_per_step("pressure"), 3) + " | " +
+            Bench::fmt(1e3 * half_range(r.probes.tip), 3) + " | " +
+            Bench::fmt(rms_difference_percent(r.probes.tip, ref.probes.tip), 2) + " | " +
+            Bench::fmt(rms_difference_percent(r.probes.wave, ref.probes.wave), 2) + " | " +
+            Bench::fmt(rms_difference_percent(r.probes.p_right, ref.probes.p_right), 2) + " |\n";
+  };
+  for (std::size_t k = 0; k < runs.size(); ++k) row("ICCG " + tolerances[k], runs[k]);
+  row("AMG-CG 1e-10", amg);
+  return context("Written by bench/speed_bench.cpp:", command) +
+         "`scenes/baffle_les.json` at l0 = 4 mm from rest to t = " + Bench::fmt(window, 2) +
+         " s on one thread, rendering off, one run after the other: the CG tolerance's effect on "
+         "the probes, as the root mean square of each probe's difference from ICCG at 1e-10 "
+         "over the probe rows, in % of that run's range. AMG-CG at 1e-10 is another solver at "
+         "the same tolerance: its difference is what round-off alone does to these probes.\n\n"
+         "| solver, tolerance | steps | pressure ms | pressure / 1e-10's | tip half range (mm) | "
+         "tip_dx rms diff (%) | wave_right rms diff (%) | p_right rms diff (%) |\n"
+         "|---|---|---|---|---|---|---|---|\n" +
+         rows;
+}
+
 std::string dambreak_section(Bench& b, const std::string& command) {
   const double window = 0.2 * b.options().scale;
   const std::vector<std::string> base = {"resolution.l0=0.002", "time.fixed_dt=1e-4",
                                          "time.end=" + Bench::fmt(window, 4)};
   std::vector<std::string> iccg = base, amg = base;
-  iccg.push_back("pressure.solver=cg");
+  iccg.push_back(kIccg);
   amg.push_back(kAmg);
   const Result old = b.run("dambreak-iccg", "scenes/dam_break.json", iccg, 1);
   const Result now = b.run("dambreak-amg", "scenes/dam_break.json", amg, 1);
@@ -402,7 +453,8 @@ std::string demo_section(Bench& b, const std::string& command) {
 const char* kUsage =
     "usage: slosh_speed_bench [--only SECTION ...] [--l0 MM ...] [--scale F] [--slosh PATH] "
     "[--out DIR] [--no-write]\n"
-    "  --only S     run only these sections: paths step dambreak busy demo (default: all)\n"
+    "  --only S     run only these sections: paths step tolerance dambreak busy demo (default: "
+    "all)\n"
     "  --l0 MM      spacings of the paths section in mm (default 4 2 1)\n"
     "  --scale F    multiply every simulated window by F (default 1; small for a smoke run)\n"
     "  --slosh P    the slosh binary (default: the one built with this driver)\n"
@@ -414,7 +466,8 @@ const char* kUsage =
 
 int main(int argc, char** argv) {
   Options o;
-  const std::set<std::string> sections = {"paths", "step", "dambreak", "busy", "demo"};
+  const std::set<std::string> sections = {"paths", "step", "tolerance", "dambreak", "busy",
+                                          "demo"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::optional<std::string> {
@@ -477,6 +530,7 @@ int main(int argc, char** argv) {
       {"paths", "## Whole runs: today's paths against the defaults (speed-paths)", paths_section},
       {"step", "## Whole runs: the paper's fixed step against the adaptive one (speed-step)",
        step_section},
+      {"tolerance", "## The CG tolerance against the probes (speed-tolerance)", tolerance_section},
       {"dambreak", "## Whole runs: the dam break, fluid only (speed-dambreak)", dambreak_section},
       {"busy", "## Whole runs on a busy machine (speed-busy)", busy_section},
       {"demo", "## The demo (speed-demo)", demo_section},

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace slosh {
@@ -138,6 +139,83 @@ double harmonic_amplitude(const Series& s, double f) {
   }
   const Eigen::Vector3d coef = normal.ldlt().solve(rhs);
   return std::hypot(coef[1], coef[2]);
+}
+
+namespace {
+
+// the linear part of the damped-sine fit at (f, sigma): its weighted squared residual
+double damped_sine_residual(const Series& s, const std::vector<double>& w, double f, double sigma,
+                            Eigen::Vector3d* coef) {
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  const double t0 = s.t.front();
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    const double tk = s.t[k] - t0, a = 2 * M_PI * f * tk, e = std::exp(-sigma * tk);
+    const Eigen::Vector3d basis(1.0, e * std::cos(a), e * std::sin(a));
+    normal += w[k] * basis * basis.transpose();
+    rhs += w[k] * s.y[k] * basis;
+  }
+  const Eigen::Vector3d c = normal.ldlt().solve(rhs);
+  double r = 0;
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    const double tk = s.t[k] - t0, a = 2 * M_PI * f * tk, e = std::exp(-sigma * tk);
+    const double d = s.y[k] - c[0] - e * (c[1] * std::cos(a) + c[2] * std::sin(a));
+    r += w[k] * d * d;
+  }
+  if (coef) *coef = c;
+  return r;
+}
+
+// minimum of g on [lo, hi] by golden sections (g unimodal there)
+template <class G>
+double golden_minimum(G&& g, double lo, double hi, int iterations) {
+  const double ratio = 0.5 * (std::sqrt(5.0) - 1);
+  double a = hi - ratio * (hi - lo), b = lo + ratio * (hi - lo), ga = g(a), gb = g(b);
+  for (int k = 0; k < iterations; ++k) {
+    if (ga < gb) {
+      hi = b, b = a, gb = ga;
+      a = hi - ratio * (hi - lo), ga = g(a);
+    } else {
+      lo = a, a = b, ga = gb;
+      b = lo + ratio * (hi - lo), gb = g(b);
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+DampedSine fit_damped_sine(const Series& s, double f_lo, double f_hi) {
+  const std::size_t n = s.t.size();
+  if (n < 8 || !(f_hi > f_lo) || !(f_lo > 0))
+    throw std::invalid_argument("fit_damped_sine: too few samples or an empty band");
+  std::vector<double> w(n);
+  for (std::size_t k = 0; k < n; ++k) w[k] = trapezoid_weight(s, k);
+  const double span = s.t.back() - s.t.front();
+  if (!(span > 0)) throw std::invalid_argument("fit_damped_sine: no time span");
+  // sigma up to a tenfold amplitude loss over the record
+  const double sigma_hi = std::log(10.0) / span;
+  const int nf = 81, ns = 11;
+  double best = std::numeric_limits<double>::infinity(), bf = f_lo, bs = 0;
+  for (int i = 0; i < nf; ++i)
+    for (int j = 0; j < ns; ++j) {
+      const double f = f_lo + (f_hi - f_lo) * i / (nf - 1), sg = sigma_hi * j / (ns - 1);
+      const double r = damped_sine_residual(s, w, f, sg, nullptr);
+      if (r < best) best = r, bf = f, bs = sg;
+    }
+  // alternate refinements of f and sigma within one grid cell of the best point
+  const double df = (f_hi - f_lo) / (nf - 1), ds = sigma_hi / (ns - 1);
+  for (int round = 0; round < 4; ++round) {
+    bf = golden_minimum([&](double f) { return damped_sine_residual(s, w, f, bs, nullptr); },
+                        std::max(f_lo, bf - df), std::min(f_hi, bf + df), 40);
+    bs = golden_minimum([&](double sg) { return damped_sine_residual(s, w, bf, sg, nullptr); },
+                        std::max(0.0, bs - ds), std::min(sigma_hi, bs + ds), 40);
+  }
+  Eigen::Vector3d c;
+  const double r = damped_sine_residual(s, w, bf, bs, &c);
+  double total = 0;
+  for (double x : w) total += x;
+  return {bf, bs, std::hypot(c[1], c[2]), std::sqrt(r / total)};
 }
 
 double moving_average_noise(const Series& s, double window) {

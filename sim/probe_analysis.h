@@ -43,6 +43,18 @@ double spectral_peak(const Series& s, double f_lo, double f_hi, double df = 1e-3
 // Unlike half_range it leaves out what other frequencies add (the wet baffle's ~4 Hz, noise).
 double harmonic_amplitude(const Series& s, double f);
 
+// Weighted least-squares fit of a + exp(-sigma t') (b cos(2 pi f t') + c sin(2 pi f t')),
+// t' = t - t_first, over f in [f_lo, f_hi] and sigma >= 0: a grid search refined by golden
+// sections, a, b, c solved linearly for each (f, sigma). Every sample counts, so unlike crossings
+// it is not set by the noise at a few instants. Throws std::invalid_argument on too few samples.
+struct DampedSine {
+  double frequency = 0;  // Hz
+  double decay = 0;      // sigma, 1/s
+  double amplitude = 0;  // hypot(b, c) at the first sample
+  double rms_residual = 0;
+};
+DampedSine fit_damped_sine(const Series& s, double f_lo, double f_hi);
+
 // Root mean square of y minus its centred moving average over `window` seconds (samples within
 // half a window of each end are left out).
 double moving_average_noise(const Series& s, double window);

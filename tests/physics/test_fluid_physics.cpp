@@ -1,10 +1,10 @@
 // Fluid physics on real runs (VALIDATION.md 1 and 3; a minute or two each): hydrostatic pressure
 // with either PPE source (issue 4), the free-decay period of sloshing mode 1; and the pressure of
 // the released dam-break column against the t = 0+ Laplace solution (a second).
-// Measured 2026-12-14, l0 = 4 mm, the defaults (corrected pressure gradient, surface value at
-// pressure.surface_offset = 0.5 l0), Eq. 8: hydrostatic -1.49, -0.87, -0.57, -0.35 % in the four
-// depth bins, wall sensor -0.28 %, max |wave| 5.3 mm (before these defaults: +3.0 to +1.5 %, the
-// shallow bins failed); free decay: period 1.2052 s against 1.2107 s, -0.45 % (before: -8.7 %).
+// At l0 = 4 mm with the defaults (ICCG at 1e-10) the free-decay fit reads -1.31 %. The wave is
+// finer than the particles (2.3 mm against l0 = 4 mm), and the period moves with the solver's
+// round-off: -1.34 % (ICCG 1e-12), -1.68 % (ICCG 1e-8), and with AMG-CG -0.22 % (1e-10),
+// -1.48 % (1e-9), -3.84 % (1e-11), -3.58 % (1e-8), -2.80 % (1e-6).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "probe_analysis.h"
 #include "scene_loader.h"
 #include "simulation.h"
 #include "test_scenes.h"
@@ -104,21 +105,18 @@ TEST(FluidPhysics, FreeDecayPeriodWithinTwoPercentOfLinearTheory) {
       if (s.kind[i] == Kind::Fluid) sum += s.x(0, i), ++n;
     return sum / n - 0.304;
   };
-  std::vector<double> crossings;
-  double prev = centre_x(), prev_t = 0;
+  // a damped sine fitted to the whole record after the start (every sample counts, so the
+  // measure does not move with the pressure solver's round-off as a few crossings do)
+  Series sway;
   while (sim.time() < sc.t_end) {
     sim.step();
-    const double c = centre_x();
-    if ((prev < 0) != (c < 0) && sim.time() > 0.1)
-      crossings.push_back(prev_t + (sim.time() - prev_t) * prev / (prev - c));
-    prev = c;
-    prev_t = sim.time();
+    if (sim.time() > 0.1) sway.add(sim.time(), centre_x());
   }
-  ASSERT_GE(crossings.size(), 5u) << "no oscillation";
-  // two crossings a period; average over the whole record
-  const double measured = 2 * (crossings.back() - crossings.front()) / (crossings.size() - 1);
-  std::printf("free-decay period %.4f s, linear theory %.4f s (%+.2f %%), %zu crossings\n",
-              measured, period, 100 * (measured / period - 1), crossings.size());
+  const DampedSine fit = fit_damped_sine(sway, 0.7 / period, 1.3 / period);
+  ASSERT_GT(fit.amplitude, 10 * fit.rms_residual) << "no oscillation";
+  const double measured = 1 / fit.frequency;
+  std::printf("free-decay period %.4f s, linear theory %.4f s (%+.2f %%), decay %.3f 1/s\n",
+              measured, period, 100 * (measured / period - 1), fit.decay);
   EXPECT_NEAR(measured / period, 1.0, 0.02);
 }
 

@@ -9,7 +9,8 @@ namespace slosh {
 namespace {
 
 // uneven steps like the adaptive dt: 0.6-1.4 ms
-Series sampled(double t_end, double (*f)(double)) {
+template <class F>
+Series sampled(double t_end, F f) {
   Series s;
   double t = 0;
   int k = 0;
@@ -43,6 +44,23 @@ TEST(ProbeAnalysis, HarmonicAmplitudeLeavesOutTheOtherFrequencies) {
   EXPECT_NEAR(harmonic_amplitude(record, 4.0), 0.4, 0.05);
   EXPECT_GT(half_range(record), 1.9);  // the peak-to-peak measure takes in the other parts
   EXPECT_THROW(harmonic_amplitude(Series{}, 1.0), std::invalid_argument);
+}
+
+TEST(ProbeAnalysis, DampedSineFitFindsFrequencyDecayAndAmplitudeThroughNoise) {
+  // 3.3 periods of 0.826 Hz decaying at 0.3 / s about an offset, with a pseudo-random jitter of
+  // a fifth of the amplitude at every sample
+  unsigned state = 12345;
+  const Series s = sampled(4.0, [&](double t) {
+    state = state * 1103515245u + 12345u;
+    const double jitter = 0.2 * ((state >> 8) / 16777216.0 - 0.5) * 2;
+    return 0.1 + std::exp(-0.3 * t) * std::cos(2 * M_PI * 0.826 * t + 0.4) + jitter;
+  });
+  const DampedSine fit = fit_damped_sine(s, 0.6, 1.0);
+  EXPECT_NEAR(fit.frequency, 0.826, 0.826 * 0.003);
+  EXPECT_NEAR(fit.decay, 0.3, 0.03);
+  EXPECT_NEAR(fit.amplitude, 1.0, 0.03);
+  EXPECT_NEAR(fit.rms_residual, 0.2 / std::sqrt(3.0), 0.02);  // the jitter's own rms
+  EXPECT_THROW(fit_damped_sine(Series{}, 0.6, 1.0), std::invalid_argument);
 }
 
 TEST(ProbeAnalysis, PeriodHalfRangeIsNotSetByOneExtremeCycle) {
