@@ -101,6 +101,10 @@ class SolidCoupling {
   void load_state(StateReader& r);
 
   const ElasticSolid& solid() const { return solid_; }
+  // the pressure acceleration (m/s^2) of each solid particle over the last corrector step, held
+  // over it (2 x solid().size(); zero before the first step): times the particle mass, the
+  // fluid's load on it
+  const Eigen::Matrix2Xd& pressure_acceleration() const { return a_p_; }
   const std::vector<int>& markers() const { return markers_; }
   // marker cell of each solid particle (index into markers()): the nearest marker in the
   // reference state while the solid is intact, the nearest marker at the start of the step once a

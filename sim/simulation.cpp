@@ -394,12 +394,14 @@ Probes Simulation::probes() const {
 
 Snapshot Simulation::snapshot() const {
   const auto& im = *impl_;
-  Snapshot snap{im.t, roll_deg(), {}};
+  Snapshot snap{im.t, roll_deg(), im.motion.pivot(), {}, {}, {}};
   Eigen::Index count = 0;
   for (auto k : im.s.kind) count += k != Kind::Solid;
   for (const auto& c : im.solids) count += c.solid().size();
   ParticleState& out = snap.state;
   out.resize(count);
+  snap.displacement.setZero(2, count);
+  snap.fluid_load.setZero(2, count);
   Eigen::Index o = 0;
   for (Eigen::Index i = 0; i < im.s.size(); ++i) {
     if (im.s.kind[i] == Kind::Solid) continue;  // markers: the solids are drawn at their own size
@@ -421,6 +423,8 @@ Snapshot Simulation::snapshot() const {
       out.spacing[o] = b.spacing();
       out.stress[o] = vm[k];
       out.broken[o] = b.broken_per_particle()[k];
+      snap.displacement.col(o) = b.x().col(k) - b.x0().col(k);
+      snap.fluid_load.col(o) = b.particle_mass() * c.pressure_acceleration().col(k);
     }
   }
   return snap;

@@ -53,6 +53,17 @@ void write_vtp(const std::string& path, const Snapshot& snap) {
     for (std::size_t i = 0; i < count; ++i) append(a.bytes, static_cast<float>(f[i]));
     point_data.push_back(std::move(a));
   };
+  // 3-component Float32 array of a 2 x count matrix (zeros when it is empty), z = 0
+  auto vector = [&](const char* name, const Eigen::Matrix2Xd& m) {
+    Array a{name, "Float32", 3, {}};
+    const bool have = m.cols() == static_cast<Eigen::Index>(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      append(a.bytes, have ? static_cast<float>(m(0, i)) : 0.0f);
+      append(a.bytes, have ? static_cast<float>(m(1, i)) : 0.0f);
+      append(a.bytes, 0.0f);
+    }
+    point_data.push_back(std::move(a));
+  };
   Array vel{"velocity", "Float32", 3, {}};
   for (std::size_t i = 0; i < count; ++i) {
     append(vel.bytes, static_cast<float>(s.v(0, i)));
@@ -70,6 +81,16 @@ void write_vtp(const std::string& path, const Snapshot& snap) {
   Array broken{"broken_bonds", "Int32", 1, {}};
   for (std::size_t i = 0; i < count; ++i) append(broken.bytes, static_cast<std::int32_t>(s.broken[i]));
   point_data.push_back(std::move(broken));
+  vector("displacement", snap.displacement);
+  vector("fluid_load", snap.fluid_load);
+  Array lab{"position_lab", "Float64", 3, {}};
+  for (std::size_t i = 0; i < count; ++i) {
+    const Eigen::Vector2d p = to_lab_frame(s.x.col(static_cast<Eigen::Index>(i)), snap.roll_deg, snap.pivot);
+    append(lab.bytes, p.x());
+    append(lab.bytes, p.y());
+    append(lab.bytes, 0.0);
+  }
+  point_data.push_back(std::move(lab));
 
   Array points{"Points", "Float64", 3, {}};
   for (std::size_t i = 0; i < count; ++i) {
@@ -98,7 +119,10 @@ void write_vtp(const std::string& path, const Snapshot& snap) {
       << "<DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">"
       << snap.t << "</DataArray>\n"
       << "<DataArray type=\"Float64\" Name=\"RollDeg\" NumberOfTuples=\"1\" format=\"ascii\">"
-      << snap.roll_deg << "</DataArray>\n</FieldData>\n"
+      << snap.roll_deg << "</DataArray>\n"
+      << "<DataArray type=\"Float64\" Name=\"Pivot\" NumberOfTuples=\"1\" NumberOfComponents=\"3\" "
+         "format=\"ascii\">"
+      << snap.pivot.x() << " " << snap.pivot.y() << " 0</DataArray>\n</FieldData>\n"
       << "<Piece NumberOfPoints=\"" << count << "\" NumberOfVerts=\"" << count << "\">\n<PointData>\n";
   for (const auto& a : point_data) array_tag(a);
   xml << "</PointData>\n<Points>\n";
@@ -137,11 +161,25 @@ Snapshot read_vtp(const std::string& path) {
   };
   snap.t = field("TimeValue");
   snap.roll_deg = field("RollDeg");
+  {
+    const auto at = header.find("Name=\"Pivot\"");
+    if (at != std::string::npos) {
+      std::istringstream values(header.substr(header.find('>', at) + 1));
+      values >> snap.pivot.x() >> snap.pivot.y();
+    }
+  }
   const auto piece = header.find("<Piece");
   if (piece == std::string::npos) throw std::runtime_error(path + ": no <Piece>");
   const auto count = std::stoul(attribute(header.substr(piece, 200), "NumberOfPoints"));
   ParticleState& s = snap.state;
   s.resize(static_cast<Eigen::Index>(count));
+  // 3-component Float32 arrays into a 2 x count matrix, made on first sight
+  const auto vec = [&](Eigen::Matrix2Xd& m, std::size_t i, std::size_t& at) {
+    if (m.cols() != static_cast<Eigen::Index>(count)) m.setZero(2, static_cast<Eigen::Index>(count));
+    m(0, i) = take<float>(text, at);
+    m(1, i) = take<float>(text, at);
+    take<float>(text, at);
+  };
 
   std::size_t pos = piece;
   while ((pos = header.find("<DataArray", pos)) != std::string::npos) {
@@ -179,7 +217,11 @@ Snapshot read_vtp(const std::string& path) {
         s.kind[i] = static_cast<Kind>(take<std::uint8_t>(text, at));
       } else if (name == "broken_bonds") {
         s.broken[i] = take<std::int32_t>(text, at);
-      } else {
+      } else if (name == "displacement") {
+        vec(snap.displacement, i, at);
+      } else if (name == "fluid_load") {
+        vec(snap.fluid_load, i, at);
+      } else {  // position_lab follows from the points and the roll
         break;
       }
     }
@@ -209,6 +251,12 @@ std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
     entries.emplace_back(std::stod(attribute(line, "timestep")), attribute(line, "file"));
   }
   return entries;
+}
+
+Eigen::Vector2d to_lab_frame(const Eigen::Vector2d& x, double roll_deg, const Eigen::Vector2d& pivot) {
+  const double a = roll_deg * M_PI / 180.0, c = std::cos(a), sn = std::sin(a);
+  const Eigen::Vector2d r = x - pivot;
+  return pivot + Eigen::Vector2d(c * r.x() - sn * r.y(), sn * r.x() + c * r.y());
 }
 
 void fill_hydrostatic_pressure(Snapshot& snap, double density, double gravity) {

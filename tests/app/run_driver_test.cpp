@@ -115,3 +115,33 @@ TEST_F(ShortRun, LiveUpdatesWhileTheRunGoesThenAStillPage) {
   const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
   EXPECT_EQ(html.find("refresh"), std::string::npos);  // ended: the page stays still
 }
+
+TEST_F(ShortRun, SnapshotsCarryTheBafflesDisplacementAndFluidLoad) {
+  ASSERT_EQ(run("baffle_laminar.json", {"time.end=0.02", "tank.motion=null", "output.snapshot_interval=0.01",
+                                        "resolution.l0=0.008", "solids.0.min=[0.304,0]", "solids.0.max=[0.316,0.0574]",
+                                        "solids.0.spacing_ratio=0.5"}),
+            0);
+  const slosh::Snapshot last = slosh::read_vtp((dir_ / "snapshots" / "particles_000002.vtp").string());
+  const slosh::ParticleState& s = last.state;
+  ASSERT_EQ(last.displacement.cols(), s.size());
+  ASSERT_EQ(last.fluid_load.cols(), s.size());
+  EXPECT_NEAR(last.pivot.x(), 0.304, 0.004);  // the lattice's mid-width
+  Eigen::Vector2d load = Eigen::Vector2d::Zero();
+  double moved = 0;
+  int solids = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    if (s.kind[static_cast<std::size_t>(i)] != slosh::Kind::Solid) {
+      EXPECT_EQ(last.displacement.col(i).norm(), 0.0);
+      EXPECT_EQ(last.fluid_load.col(i).norm(), 0.0);
+      continue;
+    }
+    ++solids;
+    load += last.fluid_load.col(i);
+    moved = std::max(moved, last.displacement.col(i).norm());
+  }
+  EXPECT_GT(solids, 10);
+  EXPECT_GT(moved, 0.0);        // it settles under gravity and the fluid's load
+  EXPECT_LT(moved, 1e-3);
+  EXPECT_GT(load.y(), 0.0);     // the still fluid pushes up on the submerged baffle (N/m)
+  EXPECT_LT(std::abs(load.x()), 0.5 * load.y());
+}
