@@ -1,4 +1,4 @@
-// The command lines of `slosh compare` and `slosh sweep` (DESIGN.md section 4), registered on
+// The command lines of `slosh compare` and `slosh sweep` (docs/DESIGN.md section 4), registered on
 // the slosh CLI by main.cpp.
 #pragma once
 

@@ -1,4 +1,4 @@
-// `slosh run`: steps a Simulation to time.end and writes the run directory (DESIGN.md section 4):
+// `slosh run`: steps a Simulation to time.end and writes the run directory (docs/DESIGN.md section 4):
 // run.json, probes.csv, snapshots/particles_NNNNNN.vtp + particles.pvd, then frames and video
 // through the render callback; checkpoint.bin while a long run is under way (--resume).
 #pragma once

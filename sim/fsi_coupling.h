@@ -15,53 +15,26 @@
 //     pressure force, held constant over the step: each marker passes on -grad p over its
 //     lattice site, l0^2, spread by mass over the solid particles of its cell (nearest marker in
 //     the reference state); the markers take the new positions and v_m = (x^{n+1}_m - x^n_m) / dt.
-//   Why the site and not the solid's own volume: the fluid sees the solid as its markers' sites,
-//     and the PPE spreads the pressure jump across the solid over them, so grad p at a marker is
-//     about the jump over the sites' width. Over the solid's own volume, the load scaled with
-//     thickness / sites' width: measured on scenes/baffle_les.json (4.2 s, adaptive step), the
-//     4 mm baffle is one column of 3 mm sites at l0 = 3 mm and its tip amplitude was 19.71 mm
-//     against 16.16 at l0 = 4 mm (-18 %); with the sites' force 15.19 against 15.38 mm
-//     (VALIDATION.md, spacing-marker-load). The price: a hydrostatic field gives the buoyancy of
-//     the sites, which equals the solid's where the solid fills whole sites (the paper's baffle
-//     at 4 mm: 14 sites of 16 mm^2, 224 mm^2 against its 229.6; its top 1.4 mm lies above them).
-// Damage: the MLS weights of a marker whose stencil has torn apart would put it between the pieces
-// (measured, scenes/baffle_damage.json: the clamp marker 4.5 cm from its particles, on top of the
-// folded tip's marker; the pressure solve blew up at t = 1.7 s). So each marker has an anchor (its
-// nearest stencil particle in the reference); a stencil particle whose distance to the anchor has
-// changed by more than half a solid spacing leaves the stencil for good, and the marker is re-fitted
-// on the particles that stayed (linear MLS on their reference positions; fewer than an affine fit
-// needs: it translates with its anchor). The re-fit moves the marker at the start of a step.
-// Once a bond has broken, the cells are also re-derived every step from the current positions
-// (nearest marker at x^n): a piece that has come loose drifts away from the marker it started in
-// and takes the pressure gradient where it is now, not where it was. While the solid is intact the
-// reference cells stay (the markers follow the solid, so they are the same cells; bitwise the
-// same results as before). Both solid advances keep the free particles inside the tank
-// (solid_wall_contact.h): the fluid's walls act on the solid only through the markers' pressure,
-// which does not hold up a loose piece denser than the fluid.
-// So the PPE sees the markers where the solid goes in this step, up to the solid's response to
-// this step's pressure (dt^2/2 grad p / rho_s, 0.42 of what a fluid particle of the marker would
-// get: an under-correction, like a wall's; the implicit step gives about the same, 0.46 dt^2 of
-// the load for rho_inf = 0.8), and the pressure is held over the step, not applied as an impulse
-// (an impulsive kick each step, tried first, rings the stiff axial and thickness modes to m/s
-// against the clamp). Cost: two solid advances per fluid step.
-//
-// Why not the earlier staggered scheme (PPE at markers moved with the solid's step-averaged
-// velocity, then the solid advanced under the pressure): measured on scenes/baffle_laminar.json
-// with damping 0 and the mixed source of base_tank.json (2026-12-14), the markers' x-velocity
-// carried an oscillation of 5 fluid steps (200 Hz at dt = 1 ms) from the first steps, growing ~1.3x
-// per period (~50/s) until the run blew up at t = 0.18 s (0.3 s with the cell force distribution
-// below instead of the MLS transpose). A unit uniform pressure gradient moved the markers by 0.42
-// of a fluid particle's dt^2 grad p / rho_f in its own step, and by another ~1.0 in the next step,
-// which the PPE did not see (the step-averaged velocity lags the solid's velocity by dt a / 2): the
-// solid's response to a pressure arrives one step late, after the PPE, the staggering that makes a
-// light structure in an incompressible fluid unstable (added mass: rho_s / rho_f = 1.2, and the
-// oil's added mass on the baffle's bending is several times its own). It did not depend on the
-// stiffness (E = 4e8 Pa blew up too), got worse with a smaller dt, was delayed by a heavier solid
-// (5x: 0.59 s; 10x: still running at the end, 0.6 s) and was hidden by the solid damping of 500/s.
-// Giving the markers the solid's end-of-step velocity instead of the average only delayed it (0.42
-// s); the predictor removes it. With the predictor, the MLS-transpose force distribution also ran
-// (0.6 s), but it puts a marker's force on the ~6 solid particles around it (two of the baffle's
-// four columns); the cell distribution loads the whole section.
+// The load over the marker's site, not the solid's own volume: the PPE spreads the pressure jump
+// across the solid over the sites (docs/DESIGN.md section 2.3). A hydrostatic field then gives the
+// buoyancy of the sites, which equals the solid's where the solid fills whole sites.
+// The predictor removes the one-step lag of a staggered scheme, which is unstable for a light
+// structure in an incompressible fluid (added mass; docs/DESIGN.md section 2.3). The solid's
+// response to this step's pressure is dt^2/2 grad p / rho_s (0.46 dt^2 of the load for the
+// implicit step at rho_inf = 0.8), an under-correction like a wall's; the pressure is held over
+// the step, not applied as an impulse (an impulse each step rings the stiff axial and thickness
+// modes against the clamp). Cost: two solid advances per fluid step.
+// Damage: the MLS weights of a marker whose stencil has torn apart would put it between the
+// pieces. So each marker has an anchor (its nearest stencil particle in the reference); a stencil
+// particle whose distance to the anchor has changed by more than half a solid spacing leaves the
+// stencil for good, and the marker is re-fitted on the particles that stayed (linear MLS on their
+// reference positions; fewer than an affine fit needs: it translates with its anchor). The re-fit
+// moves the marker at the start of a step. Once a bond has broken, the cells are also re-derived
+// every step from the current positions (nearest marker at x^n), so a loose piece takes the
+// pressure gradient where it is now. While the solid is intact the reference cells stay (the
+// markers follow the solid, so they are the same cells). Both solid advances keep the free
+// particles inside the tank (solid_wall_contact.h): the fluid's walls act on the solid only
+// through the markers' pressure, which does not hold up a loose piece denser than the fluid.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,8 +1,8 @@
 // Contact between pieces of a broken elastic solid (its particles that share no intact bond).
 //
 // Why: after bond breaking (Yang et al. 2018, Sec. 3.5) nothing kept the pieces apart: particles
-// without a bond between them passed through each other. Measured on scenes/baffle_damage.json
-// (2026-12-16), with the loose pieces held in the tank by the wall contact, the collapsed baffle
+// without a bond between them passed through each other. Measured on scenes/baffle_damage.json,
+// with the loose pieces held in the tank by the wall contact, the collapsed baffle
 // piled up on the floor with solid particles 0.02 mm apart (spacing 1 mm); the markers
 // interpolated from them crowded together and the pressure solve blew up at t = 0.51 s.
 //

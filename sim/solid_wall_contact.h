@@ -3,7 +3,7 @@
 // Why: the fluid sees a solid only through its marker particles and the solid meets the walls
 // only through the fluid's pressure on them. A piece that tears off the clamp (Sec. 3.5 damage)
 // is denser than the oil (1100 vs 917 kg/m^3) and nothing held it above the floor: measured on
-// scenes/baffle_damage.json (2026-12-16), the bottom rows tore off their clamp ghosts at t = 0.34 s
+// scenes/baffle_damage.json, the bottom rows tore off their clamp ghosts at t = 0.34 s
 // and sank through the floor at 0.2-1.2 m/s, 1 m below the tank by t = 2 s.
 //
 // Model: a hard, frictionless wall enforced by projection (the stiff limit of a penalty force,

@@ -5,7 +5,7 @@
 
 namespace slosh {
 
-// The paper's tank and oil (DESIGN.md section 2), still, no baffle.
+// The paper's tank and oil (docs/DESIGN.md section 2), still, no baffle.
 inline SceneDesc oil_tank() {
   SceneDesc sc;
   sc.name = "test_oil_tank";
@@ -17,7 +17,7 @@ inline SceneDesc oil_tank() {
   return sc;
 }
 
-// The paper's bottom-clamped rubber baffle (DESIGN.md section 2), Young's modulus E, as in
+// The paper's bottom-clamped rubber baffle (docs/DESIGN.md section 2), Young's modulus E, as in
 // scenes/baffle_laminar.json: 1.5 mm right of mid-tank, its faces on the 4, 2 and 1 mm lattices.
 inline SolidDesc paper_baffle(double E = 4.0e6) {
   SolidDesc d;

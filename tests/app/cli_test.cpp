@@ -1,4 +1,4 @@
-// The real `slosh` binary: exit statuses, messages and the run directory contract (DESIGN.md 4).
+// The real `slosh` binary: exit statuses, messages and the run directory contract (docs/DESIGN.md section 4).
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-// `slosh compare` and `slosh sweep` on short, coarse runs (DESIGN.md 4): every promised file, the
+// `slosh compare` and `slosh sweep` on short, coarse runs (docs/DESIGN.md section 4): every promised file, the
 // video's size and frame count (ffprobe), one line per run in the plots, a finished run reused
 // and a changed one rerun, and --emit's commands run one by one giving the sweep's summary.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The probes.csv format of the run driver (DESIGN.md section 4) and what short runs write.
+// The probes.csv format of the run driver (docs/DESIGN.md section 4) and what short runs write.
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -470,7 +470,7 @@ TEST(SceneFiles, PaperScenesCarryThePaperValues) {
   EXPECT_EQ(dam.tank_width, 0.584);
 }
 
-// The paper's comparisons (DESIGN.md section 3) as scene pairs that differ only in what they
+// The paper's comparisons (docs/DESIGN.md section 3) as scene pairs that differ only in what they
 // compare: every resolved key outside `allowed` (dotted prefixes) is the same in both.
 std::set<std::string> differing_keys(const std::string& a, const std::string& b) {
   const fs::path scenes = fs::path(SLOSH_SOURCE_DIR) / "scenes";

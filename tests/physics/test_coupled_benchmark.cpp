@@ -126,7 +126,7 @@ TEST(FsiCoupling, HydrostaticLoadGivesTheSolidsOwnResponse) {
 // collision distance 0.5 l0. The baffle's faces lie on the lattice's cell faces (x = 0.304 and
 // 0.308 m), so the column is the solid's own width and 0.5 l0 from it is the baffle's face: below
 // the top marker's centre (54 mm) no fluid centre may come nearer a solid particle than half a
-// solid spacing (the outer particles' distance to the face). Measured 2026-12-16: 1.436 solid
+// solid spacing (the outer particles' distance to the face). Measured: 1.436 solid
 // spacings. (With the baffle at x = 0.3025-0.3065 m, its column sat 1.5 mm right of the solid's
 // centre, and a fluid centre came to 0.193 spacings on the left face, where only the pressure kept
 // it out.) The solid's top 1.4 mm (57.4 mm high) lies above the marker column, and the fluid rounds

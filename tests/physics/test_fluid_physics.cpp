@@ -135,7 +135,7 @@ double released_column_pressure(double x, double y, double L, double H, double r
 
 // The PPE with a free face: in the first steps of the dam break, before the column has moved
 // (g t^2 / 2 < 0.1 mm), the pressure of the lower, inner part of the column is the t = 0+ one.
-// Eq. 34 (its divergence term projects the velocity at once); measured 2026-12-17 at L/40: worst
+// Eq. 34 (its divergence term projects the velocity at once); measured at L/40: worst
 // 7.4, 4.3, 4.2, 4.4 % in the first four 1 ms steps. Eq. 8 (the density source alone, relaxation
 // 0.2) starts from p = 0 and rings about it instead: worst 100, 52, 9, 45, 58 % in the first five.
 TEST(FluidPhysics, ReleasedColumnStartsWithTheLaplacePressure) {

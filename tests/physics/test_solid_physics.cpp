@@ -29,7 +29,7 @@ SolidDesc with_integrator(SolidDesc d, SolidIntegrator i) {
   return d;
 }
 
-// the baffle of DESIGN.md / VALIDATION.md: 4 mm x 57.4 mm, clamped at the bottom
+// the baffle of docs/DESIGN.md / VALIDATION.md: 4 mm x 57.4 mm, clamped at the bottom
 // first cantilever mode shape, s from the clamp, kL = 1.8751
 double mode_shape(double s, double L) {
   const double kL = 1.875104068711961, k = kL / L;

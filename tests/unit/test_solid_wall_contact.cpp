@@ -59,9 +59,9 @@ SolidDesc rubber_block(double x0, double y0) {
   return d;
 }
 
-// Thrown at 1.5 m/s at the right wall (the fastest loose pieces of the damage scene, measured
-// 2026-12-16): it hits the wall after 15 ms; without contact it is 2 cm past it by 30 ms, with
-// contact no particle ever gets past a wall face, and the block comes back (elastic rebound).
+// Thrown at 1.5 m/s at the right wall (the fastest loose pieces of the damage scene): it hits
+// the wall after 15 ms; without contact it is 2 cm past it by 30 ms, with contact no particle
+// ever gets past a wall face, and the block comes back (elastic rebound).
 TEST(SolidWallContact, ThrownBlockStaysInsideAndBouncesBack) {
   const double W = 0.05, H = 0.05, dt = 1e-3;
   auto run = [&](bool contact, double& worst_escape, double& mean_vx) {

@@ -57,7 +57,7 @@ TEST(CoupledStudies, SoftBaffleBreaksAtTheClampAndItsFreeEndDrops) {
 }
 
 // Issue 5: the paper's baffle (E = 4 MPa) with break_strain 0.05 survives in the paper. Here it
-// is a report, not a pass/fail on the count: measured 2026-12-16 (VALIDATION.md damage table), the
+// is a report, not a pass/fail on the count: measured (VALIDATION.md damage table), the
 // first bonds break at 1.49 s at the clamp, 95 by 2 s. Beam theory puts the clamp's surface strain
 // at about 3 % for the 16 mm tip amplitude; the pairwise strain of the 1 mm solid at the clamped
 // corners goes higher. What is asserted: the run goes on, breaks (if any) start at the clamp and
