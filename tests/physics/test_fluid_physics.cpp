@@ -17,6 +17,7 @@
 #include "scene_loader.h"
 #include "simulation.h"
 #include "test_scenes.h"
+#include "validation_report.h"
 
 namespace slosh {
 namespace {
@@ -65,12 +66,14 @@ TEST_P(Hydrostatic, PressureWithinTwoPercent) {
     max_wave = std::max({max_wave, std::abs(p.wave_left), std::abs(p.wave_right)});
     ++samples;
   }
+  double worst = 0;
   for (int b = 0; b < bins; ++b) {
     ASSERT_GT(count[b], 0);
     const double err = (sum[b] - expected[b]) / expected[b];
     std::printf("depth bin %d: mean p %.1f Pa, hydrostatic %.1f Pa, error %+.2f %%\n", b,
                 sum[b] / count[b], expected[b] / count[b], 100 * err);
     EXPECT_LT(std::abs(err), 0.02) << "depth bin " << b;
+    if (std::abs(err) > std::abs(worst)) worst = err;
   }
   const double sensor_expected = sc.density * sc.gravity * (h - sc.pressure_sensor_y);
   const double sensor = sensor_sum / samples;
@@ -79,6 +82,13 @@ TEST_P(Hydrostatic, PressureWithinTwoPercent) {
   EXPECT_NEAR(sensor / sensor_expected, 1.0, 0.02);
   EXPECT_LT(max_wave, 3 * sc.l0) << "the free surface should stay flat";
   EXPECT_EQ(sim.wall_crossings(), 0);
+  const double sensor_err = sensor / sensor_expected - 1;
+  report_case(1,
+              std::abs(worst) < 0.02 && std::abs(sensor_err) < 0.02 && max_wave < 3 * sc.l0 &&
+                  sim.wall_crossings() == 0,
+              "%s: worst depth bin %+.2f %%, wall sensor %+.2f %%, largest wave %.1f mm",
+              sc.pressure_source == PressureSource::Density ? "Eq. 8" : "Eq. 34", 100 * worst,
+              100 * sensor_err, 1e3 * max_wave);
 }
 
 INSTANTIATE_TEST_SUITE_P(Sources, Hydrostatic,
@@ -118,6 +128,8 @@ TEST(FluidPhysics, FreeDecayPeriodWithinTwoPercentOfLinearTheory) {
   std::printf("free-decay period %.4f s, linear theory %.4f s (%+.2f %%), decay %.3f 1/s\n",
               measured, period, 100 * (measured / period - 1), fit.decay);
   EXPECT_NEAR(measured / period, 1.0, 0.02);
+  report_case(3, std::abs(measured / period - 1) < 0.02, "period %+.2f %% (%.4f s)",
+              100 * (measured / period - 1), measured);
 }
 
 // t = 0+ pressure of a column of height H and width L released at x = L from rest against a wall

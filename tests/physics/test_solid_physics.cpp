@@ -12,6 +12,7 @@
 
 #include "elastic_solid.h"
 #include "test_scenes.h"
+#include "validation_report.h"
 
 namespace slosh {
 namespace {
@@ -107,6 +108,9 @@ TEST_P(BaffleVibration, FirstModeFrequencyMatchesPlaneStrainBeam) {
               "(%+.2f %%), tip amplitude %.2f mm\n",
               c.E, solid.spacing() * 1e3, solid.nx(), f, f_beam, 100 * (f / f_beam - 1), amp * 1e3);
   EXPECT_NEAR(f, f_beam, 0.05 * f_beam);
+  report_case(4, std::abs(f / f_beam - 1) < 0.05, "%s, E = %.0f MPa, %d across: f1 %+.2f %%",
+              integrator_name(d.integrator).c_str(), c.E / 1e6,
+              solid.nx(), 100 * (f / f_beam - 1));
 }
 
 INSTANTIATE_TEST_SUITE_P(Resolutions, BaffleVibration,
@@ -154,6 +158,9 @@ TEST_P(BaffleStatics, DeflectionUnderUniformPressure) {
               100 * (delta / delta_ref - 1), (delta - prev) * 1e3);
   EXPECT_LT(std::abs(delta - prev), 1e-3 * delta_ref);  // at rest
   EXPECT_NEAR(delta, delta_ref, 0.05 * delta_ref);
+  report_case(5, std::abs(delta / delta_ref - 1) < 0.05, "%s, %d across: %+.2f %%",
+              integrator_name(d.integrator).c_str(),
+              solid.nx(), 100 * (delta / delta_ref - 1));
 }
 
 INSTANTIATE_TEST_SUITE_P(SpacingRatios, BaffleStatics,
@@ -193,6 +200,9 @@ TEST_P(SolidDynamics, GrayMonaghanSwiftOscillatingPlate) {
               solid.spacing() * 1e3, T, T_ref, 100 * (T / T_ref - 1), amp * 1e3,
               Vf * c0 / omega * 1e3);
   EXPECT_NEAR(T, T_ref, 0.03 * T_ref);
+  report_case(7, std::abs(T / T_ref - 1) < 0.03, "%s: period %+.2f %%",
+              integrator_name(d.integrator).c_str(),
+              100 * (T / T_ref - 1));
 }
 
 // Damage (paper Sec. 3.5, VALIDATION 13 without the fluid): the soft baffle (E = 5e5 Pa,

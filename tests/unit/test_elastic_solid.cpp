@@ -10,6 +10,7 @@
 
 #include "elastic_solid.h"
 #include "test_scenes.h"
+#include "validation_report.h"
 
 namespace slosh {
 namespace {
@@ -81,6 +82,12 @@ TEST(ElasticSolid, RigidRotationGivesNoStress) {
     s.elastic_acceleration(a);
     EXPECT_LT(max_abs_acc(a), 1e-9 * acc_scale(s, d));
     EXPECT_LT(s.von_mises().maxCoeff(), 1e-9 * d.youngs_modulus);
+    report_case(6,
+                max_abs_acc(a) < 1e-9 * acc_scale(s, d) &&
+                    s.von_mises().maxCoeff() < 1e-9 * d.youngs_modulus,
+                "%s, 30 degrees: force %.1e of its scale, von Mises %.1e of E",
+                mat == SolidMaterial::NeoHookean ? "neo-Hookean" : "St. Venant-Kirchhoff",
+                max_abs_acc(a) / acc_scale(s, d), s.von_mises().maxCoeff() / d.youngs_modulus);
     // the tip moves rigidly with it
     const Eigen::Vector2d tip = R * s.tip_rest_position() + Eigen::Vector2d(0.1, -0.05);
     EXPECT_NEAR((s.tip_position() - tip).norm(), 0.0, 1e-12);
@@ -272,6 +279,10 @@ TEST_P(PulledBar, BreaksAtBreakStrainAndStaysFinite) {
   EXPECT_TRUE(s.v().allFinite());
   EXPECT_LT(s.v().colwise().norm().maxCoeff(), 0.05 * s.wave_speed());
   EXPECT_GT(s.broken_per_particle().maxCoeff(), 0);
+  report_case(8, std::abs(strain_at_break / 0.05 - 1) < 0.02 && strain_at_break < 0.05,
+              "%s: first break at strain %.5f (%+.2f %%)",
+              GetParam() == SolidIntegrator::Implicit ? "implicit" : "explicit", strain_at_break,
+              100 * (strain_at_break / 0.05 - 1));
 }
 
 INSTANTIATE_TEST_SUITE_P(Integrators, PulledBar,

@@ -13,6 +13,7 @@
 #include "probe_analysis.h"
 #include "scene_loader.h"
 #include "simulation.h"
+#include "validation_report.h"
 
 namespace slosh {
 namespace {
@@ -58,6 +59,12 @@ TEST(CoupledValidation, BaffleTipFollowsTheRollAndLowersTheWave) {
   EXPECT_GT(amplitude, 0.005);
   EXPECT_LT(amplitude, 0.020);
   EXPECT_LT(std::abs(centre), 0.2 * amplitude) << "near-zero mean";
+  report_case(9,
+              std::abs(peak / f_roll - 1) < 0.02 && amplitude > 0.005 && amplitude < 0.020 &&
+                  std::abs(centre) < 0.2 * amplitude,
+              "tip peak %+.2f %% from the roll, half range %.2f mm, mean %+.2f mm (%.0f-%.0f s, "
+              "baffle_laminar)",
+              100 * (peak / f_roll - 1), 1e3 * amplitude, 1e3 * centre, kStartup, kEnd);
 
   const BenchmarkRun open = run("no_baffle.json");
   ASSERT_EQ(open.failure, "");
@@ -67,6 +74,9 @@ TEST(CoupledValidation, BaffleTipFollowsTheRollAndLowersTheWave) {
               "baffle, %.1f mm without\n",
               kStartup, 1e3 * h_baffle, 1e3 * h_open);
   EXPECT_LT(h_baffle, h_open);
+  report_case(11, h_baffle < h_open,
+              "right-wall wave half range %.1f mm with the baffle, %.1f mm without (%.0f-%.0f s)",
+              1e3 * h_baffle, 1e3 * h_open, kStartup, kEnd);
 }
 
 }  // namespace

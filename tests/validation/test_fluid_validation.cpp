@@ -11,6 +11,7 @@
 #include <string>
 
 #include "scene_study.h"
+#include "validation_report.h"
 
 namespace slosh {
 namespace {
@@ -47,6 +48,13 @@ TEST(FluidPhysics, DamBreakFrontWithinSixPercentOfTheInstantReleaseVof) {
               c.speed, c.speed_ref);
   EXPECT_LT(c.speed, 2.0);  // the inviscid shallow-water front, 2 sqrt(g H)
   EXPECT_EQ(run.wall_crossings, 0);
+  double worst_experiment = 0;
+  for (const auto& p : e.points)
+    if (std::abs(p.error()) > std::abs(worst_experiment)) worst_experiment = p.error();
+  report_case(2, std::abs(worst) <= 0.06 && c.speed < 2.0,
+              "L/40: largest difference from the VOF front %+.1f %% up to t* = 2.5; from the "
+              "gate-released experiment up to %+.1f %% (shown, not asserted)",
+              100 * worst, 100 * worst_experiment);
 }
 
 }  // namespace
