@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <iostream>
@@ -211,11 +212,11 @@ int slosh_main(int argc, char** argv) {
   if (preview) options.preview = preview_plan.record;
   if (!no_render) {
 #ifdef SLOSH_HAVE_RENDER
-    options.render = [](const std::string& dir) { return render(dir, "", ""); };
-    options.live = [live = std::make_shared<slosh::LiveRenderer>()](const std::string& dir,
-                                                                    const std::string& snapshot) {
-      live->update(dir, snapshot);
-    };
+    // the frames are drawn on a thread beside the simulation's; llvmpipe's own rasterizer threads
+    // would compete with the simulation's for the cores, so the render thread rasterizes itself
+    // unless LP_NUM_THREADS says otherwise (set before the first OSMesa context reads it)
+    setenv("LP_NUM_THREADS", "0", 0);
+    options.frames = std::make_shared<slosh::RunFrames>(8, options.live_every_s);
 #else
     std::cerr << "slosh: " << kNoRenderer << " Writing the snapshots only.\n";
 #endif

@@ -6,6 +6,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
+#include <utility>
+#include <vector>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +25,7 @@
 #include "probe_table.h"
 #include "snapshot.h"
 #include "run_renderer.h"
+#include "video.h"
 
 namespace slosh {
 namespace {
@@ -68,6 +76,9 @@ render::RenderSettings render_settings_from_run_json(const json& run, const Rend
       if (const json* v = find(*motion, "amplitude_deg"))
         set.max_roll_deg = std::abs(number(*v, "scene.tank.motion.amplitude_deg"));
   }
+  if (const json* time = find(*scene, "time"))
+    if (const json* v = find(*time, "end")) set.t_end = number(*v, "scene.time.end");
+  if (!std::isfinite(set.t_end) || set.t_end < 0) set.t_end = 0;
   if (!(set.tank_width > 0) || !(set.tank_height > 0))
     throw std::invalid_argument("scene.tank.width and scene.tank.height must be positive");
   std::string field, frame;
@@ -137,6 +148,224 @@ void LiveRenderer::update(const std::string& run_dir, const std::string& snapsho
     for (const std::string& f : written) fs::rename(f, dir / "plots" / fs::path(f).filename());
     fs::remove_all(staging);
   }
+}
+
+struct RunFrames::Impl {
+  using Clock = std::chrono::steady_clock;
+  std::size_t bound;
+  double live_every_s;
+  std::filesystem::path dir;
+  render::RenderSettings settings;
+  ProbeTable probes;  // the render thread's: the rows so far
+  bool have_probes = false;
+
+  mutable std::mutex mu;  // guards everything below
+  std::condition_variable cv;
+  std::deque<std::pair<int, std::string>> queue;    // new snapshots: frame index, file
+  std::deque<std::pair<int, std::string>> earlier;  // a resumed run's snapshots
+  std::vector<std::string> rows;                    // probe rows not yet in `probes`
+  int next_index = 0;
+  bool closing = false, stopping = false;
+  int code = 0;  // 2 bad input or a failed frame
+  std::string error;
+  Times times;
+  std::thread thread;
+
+  double since(Clock::time_point t0) const {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
+  void fail(const std::string& message) {
+    std::lock_guard<std::mutex> lock(mu);
+    if (code == 0) code = 2, error = message;
+    queue.clear();
+    earlier.clear();
+    cv.notify_all();
+  }
+
+  void live(render::FrameWriter& writer, const std::string& png) {
+    namespace fs = std::filesystem;
+    writer.finish();  // the PNG is complete before it is copied
+    const fs::path tmp = dir / "live.png.tmp";
+    fs::copy_file(png, tmp, fs::copy_options::overwrite_existing);
+    fs::rename(tmp, dir / "live.png");
+    if (!have_probes) return;
+    // drawn beside plots/ and moved in, so the page never shows half a plot
+    const fs::path staging = dir / "plots.tmp";
+    const std::vector<std::string> written = render::write_probe_plots(
+        probes, staging.string(), settings.scene_name, 1200, 600, settings.font_path);
+    fs::create_directories(dir / "plots");
+    for (const std::string& f : written) fs::rename(f, dir / "plots" / fs::path(f).filename());
+    fs::remove_all(staging);
+  }
+
+  void loop() {
+    try {
+      render::FrameWriter writer(settings);
+      const std::string frames_dir = (dir / "frames").string();
+      auto next_live = Clock::now();
+      for (;;) {
+        std::pair<int, std::string> item;
+        bool fresh = false;
+        {
+          std::unique_lock<std::mutex> lock(mu);
+          cv.wait(lock, [&] { return stopping || closing || !queue.empty() || !earlier.empty(); });
+          if (stopping || (queue.empty() && earlier.empty())) break;
+          fresh = !queue.empty();
+          std::deque<std::pair<int, std::string>>& from = fresh ? queue : earlier;
+          item = std::move(from.front());
+          from.pop_front();
+          for (std::string& row : rows) append_probe_row(probes, row);
+          rows.clear();
+        }
+        cv.notify_all();  // room in the queue
+        const auto t0 = Clock::now();
+        Snapshot snap;
+        try {
+          snap = read_vtp(item.second);
+        } catch (const std::exception& e) {
+          throw std::runtime_error("cannot read snapshot " + item.second + ": " + e.what());
+        }
+        const std::string png = writer.write(frames_dir, item.first, snap, have_probes ? &probes : nullptr);
+        if (fresh && live_every_s > 0 && Clock::now() >= next_live) {
+          live(writer, png);
+          next_live = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                         std::chrono::duration<double>(live_every_s));
+        }
+        const double busy = since(t0);
+        std::lock_guard<std::mutex> lock(mu);
+        times.busy_s += busy;
+      }
+      const auto t0 = Clock::now();
+      writer.finish();
+      const double busy = since(t0);
+      std::lock_guard<std::mutex> lock(mu);
+      times.busy_s += busy;
+    } catch (const std::exception& e) {
+      fail(e.what());
+    }
+  }
+
+  void join() {
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      stopping = true;
+    }
+    cv.notify_all();
+    if (thread.joinable()) thread.join();
+  }
+};
+
+RunFrames::RunFrames(std::size_t queue_bound, double live_every_s) : impl_(std::make_unique<Impl>()) {
+  impl_->bound = std::max<std::size_t>(1, queue_bound);
+  impl_->live_every_s = live_every_s;
+}
+
+RunFrames::~RunFrames() { impl_->join(); }
+
+void RunFrames::start(const std::string& run_dir, const std::vector<std::string>& snapshots) {
+  namespace fs = std::filesystem;
+  Impl& m = *impl_;
+  m.dir = run_dir;
+  const fs::path run_json = m.dir / "run.json";
+  try {
+    std::ifstream in(run_json);
+    if (!in) throw std::runtime_error("cannot read " + run_json.string());
+    try {
+      m.settings = render_settings_from_run_json(json::parse(in), {});
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(run_json.string() + ": " + e.what());
+    }
+    // the rows so far (a resumed run's); the run appends the next ones through probe_row
+    const fs::path csv = m.dir / "probes.csv";
+    m.probes = read_probe_csv(csv.string());
+    m.have_probes = m.probes.column("t") != nullptr;
+    if (const std::string error = render::prepare_frames_dir(run_dir); !error.empty())
+      throw std::runtime_error(error);
+  } catch (const std::exception& e) {
+    m.fail(e.what());
+    return;
+  }
+  for (const std::string& file : snapshots) m.earlier.emplace_back(m.next_index++, file);
+  m.thread = std::thread([&m] { m.loop(); });
+}
+
+void RunFrames::probe_row(const std::string& row) {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  if (impl_->code == 0) impl_->rows.push_back(row);
+}
+
+bool RunFrames::snapshot(const std::string& file) {
+  Impl& m = *impl_;
+  std::unique_lock<std::mutex> lock(m.mu);
+  if (m.code != 0) return false;
+  if (m.queue.size() >= m.bound) {
+    const auto t0 = Impl::Clock::now();
+    m.cv.wait(lock, [&] { return m.code != 0 || m.queue.size() < m.bound; });
+    m.times.wait_s += m.since(t0);
+    if (m.code != 0) return false;
+  }
+  m.queue.emplace_back(m.next_index++, file);
+  m.cv.notify_all();
+  return true;
+}
+
+void RunFrames::stop() { impl_->join(); }
+
+std::string RunFrames::error() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->error;
+}
+
+app::FrameSink::Times RunFrames::times() const {
+  std::lock_guard<std::mutex> lock(impl_->mu);
+  return impl_->times;
+}
+
+int RunFrames::finish() {
+  namespace fs = std::filesystem;
+  Impl& m = *impl_;
+  int left = 0;
+  bool working = false;
+  {
+    std::lock_guard<std::mutex> lock(m.mu);
+    m.closing = true;
+    left = static_cast<int>(m.queue.size() + m.earlier.size());
+    working = m.code == 0;
+  }
+  m.cv.notify_all();
+  if (working && m.thread.joinable())
+    std::fprintf(stderr, "slosh render: %d of %d frames drawn while the run went; the last %d, the "
+                         "plots and video.mp4 (ffmpeg, libx264) now\n",
+                 m.next_index - left, m.next_index, left);
+  if (m.thread.joinable()) m.thread.join();
+  std::string message;
+  int code = 0;
+  {
+    std::lock_guard<std::mutex> lock(m.mu);
+    code = m.code;
+    message = m.error;
+  }
+  if (code == 0) {
+    // the plots from the whole of probes.csv, as `slosh render` draws them
+    ProbeTable probes;
+    bool have_probes = false;
+    try {
+      probes = read_probe_csv((m.dir / "probes.csv").string());
+      have_probes = probes.column("t") != nullptr;
+    } catch (const std::exception& e) {
+      std::cerr << "slosh render: warning: " << e.what() << ": no plots\n";
+    }
+    code = render::finish_run_render(m.dir.string(), m.settings, have_probes ? &probes : nullptr, {},
+                                     message);
+  }
+  if (code != 0) {
+    std::cerr << "slosh render: " << message << "\n";
+    return code;
+  }
+  std::cerr << "slosh render: " << m.next_index << " frames in " << (m.dir / "frames").string()
+            << ", video " << (m.dir / "video.mp4").string() << "\n";
+  return 0;
 }
 
 int render_run(const std::string& run_dir, const RenderRequest& req) {

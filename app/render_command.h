@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "frame_renderer.h"
+#include "run_driver.h"
 
 namespace slosh {
 
@@ -45,7 +46,31 @@ class LiveRenderer {
   std::unique_ptr<Impl> impl_;
 };
 
-// run.json -> settings: scene.name, scene.tank.width/height, scene.tank.motion.amplitude_deg and
+// The frames of `slosh run`, drawn while the run goes (app::FrameSink): a thread of its own (its
+// own OSMesa context) takes each snapshot file from a queue of at most `queue_bound` files (the
+// run waits at the bound), reads it back as `slosh render` does and draws frames/frame_NNNNNN.png
+// with the probe rows up to its time, so its frames equal those of a later `slosh render`. A
+// resumed run's earlier snapshots are drawn when no new one waits. Every live_every_s of wall
+// time it also copies its latest frame to live.png and draws the plots so far into plots/.
+// finish() draws the remaining frames, the plots and video.mp4.
+class RunFrames : public app::FrameSink {
+ public:
+  explicit RunFrames(std::size_t queue_bound = 8, double live_every_s = 5);
+  ~RunFrames() override;
+  void start(const std::string& run_dir, const std::vector<std::string>& snapshots) override;
+  void probe_row(const std::string& row) override;
+  bool snapshot(const std::string& file) override;
+  int finish() override;
+  void stop() override;
+  std::string error() const override;
+  Times times() const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// run.json -> settings: scene.name, scene.time.end, scene.tank.width/height, scene.tank.motion.amplitude_deg and
 // the optional scene.render keys field, frame, width, height, fps, pressure_range,
 // stress_range, speed_range ([lo, hi]). Throws std::invalid_argument naming the key.
 render::RenderSettings render_settings_from_run_json(const nlohmann::json& run,

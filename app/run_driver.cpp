@@ -165,7 +165,8 @@ struct RunRecord {
   json invocation;          // run_info.h
   json preview = nullptr;   // preview.h: what --preview changed
   json summary = nullptr;   // summary.h, once the run ended
-  double render_wall_s = 0;
+  double render_wall_s = 0;    // after the simulation: the remaining frames, plots, video
+  FrameSink::Times render_thread;  // the frames drawn while the run went
 
   json to_json() const {
     json j;
@@ -184,7 +185,9 @@ struct RunRecord {
                      {"pressure", stages.pressure},
                      {"solid", stages.solid},
                      {"correction", stages.correction}}},
-                   {"render_s", render_wall_s}};
+                   {"render_s", render_wall_s},
+                   {"render_thread_s", render_thread.busy_s},
+                   {"render_wait_s", render_thread.wait_s}};
     j["invocation"] = invocation;
     j["preview"] = preview;
     j["summary"] = summary;
@@ -305,7 +308,8 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   rec.counts = sim->counts();
   rec.n0 = sim->n0();
   rec.lambda = sim->lambda();
-  rec.render = options.render ? "pending" : "skipped";
+  rec.render = options.frames ? "pending" : "skipped";
+  FrameSink* const frames = options.frames.get();
   rec.warnings = scene.warnings;
   for (const std::string& w : sim->warnings()) rec.warnings.push_back(w);
   for (const std::string& w : rec.warnings)
@@ -323,18 +327,22 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     rec.simulated_s = sim->time();
     rec.stages = sim->timings();
     rec.wall_crossings = sim->wall_crossings();
+    if (frames) rec.render_thread = frames->times();
   };
 
   std::ofstream probes;
   rec.probe_rows = probe_rows;
   rec.snapshots = static_cast<long>(series.size());
 
+  bool frames_failed = false;
   auto emit = [&]() {
     const double t = sim->time();
     if (probe_clock.due(t)) {
-      probes << probes_row(sim->probes(), t, desc.dam_break_front) << '\n';
+      const std::string row = probes_row(sim->probes(), t, desc.dam_break_front);
+      probes << row << '\n';
       probes.flush();  // a crash keeps every row written so far
       if (!probes) throw std::runtime_error("cannot write " + (dir / "probes.csv").string());
+      if (frames) frames->probe_row(row);
       ++rec.probe_rows;
       probe_clock.advance(t);
     }
@@ -354,6 +362,11 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
       fs::rename(tmp, pvd);
       ++rec.snapshots;
       snap_clock.advance(t);
+      if (frames && !frames->snapshot((snap_dir / name).string()) && !frames_failed) {
+        frames_failed = true;  // once: the run matters more than its frames
+        log << "slosh: warning: rendering failed (" << frames->error()
+            << "); the run goes on without frames\n";
+      }
     }
   };
 
@@ -395,9 +408,15 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     } else {
       probes.open(dir / "probes.csv", std::ios::trunc);
       probes << probes_header(desc.dam_break_front) << '\n';
+      probes.flush();
       write_atomic(dir / "probes.json", probe_columns_doc(desc.dam_break_front).dump(2) + "\n");
-      emit();
     }
+    if (frames) {
+      std::vector<std::string> files;
+      for (const auto& snap : series) files.push_back((snap_dir / snap.second).string());
+      frames->start(dir.string(), files);
+    }
+    if (!options.resume) emit();
     if (!probes) throw std::runtime_error("cannot write " + (dir / "probes.csv").string());
     while (sim->time() < t_end) {
       const double before = sim->time();
@@ -419,6 +438,10 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     sync();
     rec.status = "failed";
     rec.render = "skipped";
+    if (frames) {
+      frames->stop();
+      rec.render_thread = frames->times();
+    }
     std::ostringstream msg;
     msg << "at t = " << number(sim->time()) << " s (step " << sim->steps() << "): " << e.what();
     rec.error = msg.str();
@@ -460,10 +483,11 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
       << " s simulated in " << duration(rec.wall_s) << "; wrote " << dir << '\n';
 
   write_run_page(dir.string());
-  if (!options.render) return kExitOk;
+  if (!frames) return kExitOk;
   const auto render_start = Clock::now();
-  const int rc = options.render(dir.string());
+  const int rc = frames->finish();
   rec.render_wall_s = std::chrono::duration<double>(Clock::now() - render_start).count();
+  rec.render_thread = frames->times();
   rec.render = rc == 0 ? "ok" : "failed (status " + std::to_string(rc) + ")";
   if (rc == 0) {
     std::error_code ec;

@@ -1,10 +1,11 @@
 // `slosh run`: steps a Simulation to time.end and writes the run directory (docs/DESIGN.md section 4):
-// run.json, probes.csv, snapshots/particles_NNNNNN.vtp + particles.pvd, then frames and video
-// through the render callback; checkpoint.bin while a long run is under way (--resume).
+// run.json, probes.csv, snapshots/particles_NNNNNN.vtp + particles.pvd, and the frames (drawn by
+// RunOptions::frames while the run goes) and video; checkpoint.bin while a long run is under way (--resume).
 #pragma once
 
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,11 +19,37 @@ namespace slosh::app {
 // Exit statuses of the slosh command.
 enum ExitStatus : int { kExitOk = 0, kExitBadInput = 2, kExitSimulationFailed = 3 };
 
+// Frames drawn while the run goes (app/render_command.h RunFrames): the driver hands over each
+// probes.csv row and each snapshot file as it writes them; the sink draws them on a thread of its
+// own and never touches the simulation.
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  // Once, with run.json written and probes.csv holding the rows so far (a resumed run's);
+  // snapshots: the series so far (files in run_dir/snapshots), drawn first.
+  virtual void start(const std::string& run_dir, const std::vector<std::string>& snapshots) = 0;
+  virtual void probe_row(const std::string& row) = 0;  // as written to probes.csv
+  // A new snapshot file; waits while the sink's queue is full. False once the rendering failed
+  // (the run goes on without frames).
+  virtual bool snapshot(const std::string& file) = 0;
+  // After a successful run: the remaining frames, the plots and the video; an exit status
+  // (0, 2 bad input, 4 ffmpeg), the message printed.
+  virtual int finish() = 0;
+  // After a failed run: the thread ends after its current frame.
+  virtual void stop() = 0;
+  virtual std::string error() const = 0;  // why the rendering failed; empty while it works
+  struct Times {
+    double busy_s = 0;  // the render thread drawing, reading snapshots and writing PNGs
+    double wait_s = 0;  // the simulation waiting for room in the queue
+  };
+  virtual Times times() const = 0;
+};
+
 struct RunOptions {
   std::string out_dir;  // empty: out/<scene name>
-  // Called with the run directory after a successful run; returns an exit status. Empty: no
-  // frames or video (--no-render, or a build without the renderer).
-  std::function<int(const std::string& run_dir)> render;
+  // Draws the frames while the run goes, then the plots and the video. Null: no frames or video
+  // (--no-render, or a build without the renderer).
+  std::shared_ptr<FrameSink> frames;
   int threads = 0;         // recorded in run.json; 0 = the OpenMP default (all cores)
   std::vector<std::string> command_line, sets;  // recorded in run.json ("invocation")
   bool progress_tty = false;  // true: a redrawn progress bar; false: plain lines every ~10 %

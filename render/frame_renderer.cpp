@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "chart.h"
 
@@ -345,27 +348,66 @@ struct FrameRenderer::Impl {
   }
   float header_line() const { return view.y0 - 6 * s; }
 
+  // The strip shows the probe rows up to the frame's time only, on axes no later row changes:
+  // time over [0, t_end], y over strip_range of the rows so far. A frame drawn while the run goes
+  // (when later rows do not exist yet) thus equals the frame `slosh render` draws afterwards.
+  //
+  // y range: [-M, M], or [0, M] while no value is negative, with M the smallest of
+  // {1, 1.5, 2, 2.5, 3, 4, 5, 6, 8} x 10^k at or above 1.05 max|value| and at least 1 (mm): it
+  // only grows, in steps, as the run goes.
+  static std::pair<double, double> strip_range(const std::vector<const std::vector<double>*>& ys,
+                                               double scale) {
+    double peak = 0;
+    bool negative = false;
+    for (const std::vector<double>* y : ys)
+      for (double v : *y)
+        if (std::isfinite(v)) peak = std::max(peak, std::abs(v * scale)), negative |= v < 0;
+    double m = 1;
+    if (1.05 * peak > 1) {
+      const double target = 1.05 * peak, p = std::pow(10.0, std::floor(std::log10(target)));
+      m = 10 * p;
+      for (double f : {8.0, 6.0, 5.0, 4.0, 3.0, 2.5, 2.0, 1.5, 1.0})
+        if (f * p >= target) m = f * p;
+    }
+    return {negative ? -m : 0.0, m};
+  }
+
   void draw_strip(const Snapshot& snap, const ProbeTable& probes) {
-    const std::vector<double>* t = probes.column("t");
-    if (!t || t->empty()) return;
-    double t0 = 1e300, t1 = -1e300;
-    for (double v : *t)
-      if (std::isfinite(v)) t0 = std::min(t0, v), t1 = std::max(t1, v);
-    if (!(t1 > t0)) t1 = t0 + 1;
+    const std::vector<double>* t_all = probes.column("t");
+    if (!t_all || t_all->empty()) return;
+    // the rows up to the frame's time (probes.csv holds 9 digits of the step's time)
+    const double until = snap.t + 1e-9 * std::max(1.0, std::abs(snap.t));
+    std::size_t rows = 0;
+    while (rows < t_all->size() && !((*t_all)[rows] > until)) ++rows;
+    if (rows == 0) return;
+    ProbeTable so_far;
+    so_far.names = probes.names;
+    for (const std::vector<double>& c : probes.columns)
+      so_far.columns.emplace_back(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(std::min(rows, c.size())));
+    const std::vector<double>* t = so_far.column("t");
+    double t1 = set.t_end;
+    if (!(t1 > 0))  // no time.end given: the last row of the table
+      for (double v : *t_all)
+        if (std::isfinite(v)) t1 = std::max(t1, v);
+    if (!(t1 > 0)) t1 = 1;
     const float fs = 17 * s;
-    Chart wave;
-    wave.title = "wave height at the right wall";
-    wave.y_label = "mm";
-    wave.x_min = t0, wave.x_max = t1, wave.cursor = snap.t;
-    wave.series.push_back({"wave_right", t, probes.column("wave_right"), 1000.0, Color{0.05f, 0.35f, 0.65f}});
+    const auto chart = [&](const char* title, const char* column, Color color) {
+      Chart c;
+      c.title = title;
+      c.y_label = "mm";
+      c.x_min = 0, c.x_max = t1, c.cursor = snap.t;
+      const std::vector<double>* y = so_far.column(column);
+      c.series.push_back({column, t, y, 1000.0, color});
+      if (y) std::tie(c.y_min, c.y_max) = strip_range({y}, 1000.0);
+      return c;
+    };
+    const Chart wave = chart("wave height at the right wall", "wave_right", Color{0.05f, 0.35f, 0.65f});
     // left panel: the baffle tip, or a dam break's front; without either the wave takes the strip
-    Chart left = wave;
-    if (probes.has_values("tip_dx")) {
-      left.title = "baffle tip displacement tip_dx";
-      left.series = {{"tip_dx", t, probes.column("tip_dx"), 1000.0, Color{0.75f, 0.25f, 0.05f}}};
-    } else if (probes.has_values("front_x")) {
-      left.title = "surge front position front_x";
-      left.series = {{"front_x", t, probes.column("front_x"), 1000.0, Color{0.75f, 0.25f, 0.05f}}};
+    Chart left;
+    if (so_far.has_values("tip_dx")) {
+      left = chart("baffle tip displacement tip_dx", "tip_dx", Color{0.75f, 0.25f, 0.05f});
+    } else if (so_far.has_values("front_x")) {
+      left = chart("surge front position front_x", "front_x", Color{0.75f, 0.25f, 0.05f});
     } else {
       draw_chart(canvas, wave, strip, fs);
       return;

@@ -38,6 +38,8 @@ struct RenderSettings {
   double tank_width = 0.609, tank_height = 0.345;  // m, inner size
   double max_roll_deg = 0;  // largest |roll| of the run: the lab view is fitted to leave room
   bool probe_strip = true;  // drawn when probes are given
+  // s, the end of the strip's time axis [0, t_end] (the scene's time.end); 0: the last probe row
+  double t_end = 0;
   std::string font_path = kDefaultFontPath;
 };
 

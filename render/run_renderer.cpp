@@ -67,6 +67,59 @@ std::vector<std::string> write_probe_plots(const ProbeTable& probes, const std::
   return written;
 }
 
+struct FrameWriter::Impl {
+  explicit Impl(const RenderSettings& settings) : renderer(settings) {}
+  FrameRenderer renderer;
+  // declared in this order so the writer finishes before `written` goes
+  PngWriter png;
+  Image written;
+  std::future<void> writing;
+};
+
+FrameWriter::FrameWriter(const RenderSettings& settings) : impl_(std::make_unique<Impl>(settings)) {}
+
+FrameWriter::~FrameWriter() {
+  if (impl_->writing.valid()) impl_->writing.wait();
+}
+
+std::string FrameWriter::write(const std::string& frames_dir, int index, const Snapshot& snap,
+                               const ProbeTable* probes) {
+  Impl& m = *impl_;
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%06d.png", index);
+  const std::string path = (fs::path(frames_dir) / name).string();
+  const Image& image = m.renderer.render(snap, probes);
+  if (m.writing.valid()) m.writing.get();  // rethrows a failed write
+  m.written = image;
+  m.writing = std::async(std::launch::async, [&m, path] { m.png.write(path, m.written); });
+  return path;
+}
+
+void FrameWriter::finish() {
+  if (impl_->writing.valid()) impl_->writing.get();
+}
+
+int finish_run_render(const std::string& run_dir, const RenderSettings& settings,
+                      const ProbeTable* probes, const RunRenderOptions& options, std::string& message) {
+  try {
+    if (options.plots && probes)
+      write_probe_plots(*probes, (fs::path(run_dir) / "plots").string(), settings.scene_name, 1200,
+                        600, settings.font_path);
+  } catch (const std::exception& e) {
+    message = e.what();
+    return 2;
+  }
+  if (options.video) {
+    const VideoResult v = encode_video(run_dir, settings.fps, options.ffmpeg);
+    if (v.status != VideoResult::Status::Ok) return message = v.message, 4;
+  }
+  if (options.gif) {
+    const VideoResult v = encode_gif(run_dir, settings.fps, options.gif_options, options.ffmpeg);
+    if (v.status != VideoResult::Status::Ok) return message = v.message, 4;
+  }
+  return 0;
+}
+
 RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings settings,
                                      const RunRenderOptions& options) {
   RunRenderResult result;
@@ -110,12 +163,7 @@ RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings 
   if (const std::string error = prepare_frames_dir(run_dir); !error.empty()) return fail(2, error);
 
   try {
-    FrameRenderer renderer(settings);
-    // PNG encoding costs about as much as drawing: frame i is written on a second thread while
-    // frame i + 1 is drawn (declared in this order so the writer finishes before `written` goes)
-    PngWriter png;
-    Image written;
-    std::future<void> writing;
+    FrameWriter writer(settings);
     const int total = static_cast<int>(entries.size());
     for (int i = 0; i < total; ++i) {
       const fs::path vtp = pvd.parent_path() / entries[static_cast<std::size_t>(i)].second;
@@ -125,33 +173,18 @@ RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings 
       } catch (const std::exception& e) {
         return fail(2, "cannot read snapshot " + vtp.string() + ": " + e.what());
       }
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%06d.png", i);
-      const Image& image = renderer.render(snap, have_probes ? &probes : nullptr);
-      if (writing.valid()) writing.get();  // rethrows a failed write
-      written = image;
-      writing = std::async(std::launch::async, [&png, &written, path = (frames / name).string()] {
-        png.write(path, written);
-      });
+      writer.write(frames.string(), i, snap, have_probes ? &probes : nullptr);
       result.frames = i;  // frames finished writing
       if (options.progress) options.progress(i + 1, total);
     }
-    if (writing.valid()) writing.get();
+    writer.finish();
     result.frames = total;
-    if (options.plots && have_probes)
-      write_probe_plots(probes, (dir / "plots").string(), settings.scene_name, 1200, 600, settings.font_path);
   } catch (const std::exception& e) {
     return fail(2, e.what());
   }
-
-  if (options.video) {
-    const VideoResult v = encode_video(run_dir, settings.fps, options.ffmpeg);
-    if (v.status != VideoResult::Status::Ok) return fail(4, v.message);
-  }
-  if (options.gif) {
-    const VideoResult v = encode_gif(run_dir, settings.fps, options.gif_options, options.ffmpeg);
-    if (v.status != VideoResult::Status::Ok) return fail(4, v.message);
-  }
+  std::string message;
+  if (const int code = finish_run_render(run_dir, settings, have_probes ? &probes : nullptr, options, message))
+    return fail(code, message);
   return result;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,32 @@ struct RunRenderOptions {
   // called after each frame with (frames done, total)
   std::function<void(int, int)> progress;
 };
+
+// Draws frames one by one into frames/frame_NNNNNN.png: the PNG of frame i is encoded on a second
+// thread while frame i + 1 is drawn. Shared by render_run_directory and the frames `slosh run`
+// draws while it goes, so both give the same files. Used by one thread (its OSMesa context's).
+class FrameWriter {
+ public:
+  explicit FrameWriter(const RenderSettings& settings);  // throws as FrameRenderer does
+  ~FrameWriter();
+  FrameWriter(const FrameWriter&) = delete;
+  FrameWriter& operator=(const FrameWriter&) = delete;
+  // Frame `index` of snap into frames_dir; probes may be null (no strip). Rethrows a failed
+  // write of the frame before. Returns the PNG's path.
+  std::string write(const std::string& frames_dir, int index, const Snapshot& snap,
+                    const ProbeTable* probes);
+  void finish();  // waits for the last PNG; rethrows a failed write
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// What is left of a run's rendering once its frames exist: plots/*.png from the probes (when
+// given), video.mp4 and (options.gif) video.gif. Returns 0, or 4 with the message (ffmpeg), or 2
+// (a plot could not be written).
+int finish_run_render(const std::string& run_dir, const RenderSettings& settings,
+                      const ProbeTable* probes, const RunRenderOptions& options, std::string& message);
 
 // Reads run_dir/snapshots/particles.pvd (+ its .vtp files) and run_dir/probes.csv (optional).
 // When settings.max_roll_deg is 0 it is taken from the probes' roll_deg column.

@@ -50,18 +50,20 @@ ProbeTable read_probe_csv(const std::string& path) {
   if (!std::getline(in, line)) throw std::runtime_error(path + " has no header row");
   for (const std::string& name : split(line)) table.names.push_back(trim(name));
   table.columns.resize(table.names.size());
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  while (std::getline(in, line)) {
-    if (trim(line).empty()) continue;
-    const std::vector<std::string> cells = split(line);
-    for (std::size_t i = 0; i < table.names.size(); ++i) {
-      const std::string cell = i < cells.size() ? trim(cells[i]) : std::string();
-      char* end = nullptr;
-      const double v = cell.empty() ? nan : std::strtod(cell.c_str(), &end);
-      table.columns[i].push_back(cell.empty() || *end != '\0' ? nan : v);
-    }
-  }
+  while (std::getline(in, line)) append_probe_row(table, line);
   return table;
+}
+
+void append_probe_row(ProbeTable& table, const std::string& line) {
+  if (trim(line).empty()) return;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<std::string> cells = split(line);
+  for (std::size_t i = 0; i < table.names.size(); ++i) {
+    const std::string cell = i < cells.size() ? trim(cells[i]) : std::string();
+    char* end = nullptr;
+    const double v = cell.empty() ? nan : std::strtod(cell.c_str(), &end);
+    table.columns[i].push_back(cell.empty() || *end != '\0' ? nan : v);
+  }
 }
 
 }  // namespace slosh

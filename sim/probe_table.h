@@ -19,5 +19,8 @@ struct ProbeTable {
 
 // Throws std::runtime_error naming the file when it cannot be read or has no header.
 ProbeTable read_probe_csv(const std::string& path);
+// One data row of probes.csv (as the run writes it) added to the table's columns, read as
+// read_probe_csv reads it: empty or unreadable cells are NaN. Blank lines are skipped.
+void append_probe_row(ProbeTable& table, const std::string& line);
 
 }  // namespace slosh
