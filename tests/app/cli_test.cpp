@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -259,5 +260,85 @@ TEST_F(Cli, RunRendersFramesAndVideo) {
   EXPECT_EQ(gif.width, 80);
   EXPECT_EQ(gif.height, 45);
   EXPECT_EQ(slosh("render " + quote(out.string()) + " --gif-width 5").status, 2);
+}
+#endif
+
+#ifdef SLOSH_WITH_RENDER
+namespace {
+
+// The frames/*.png of a run directory, by name
+std::map<std::string, std::string> frame_files(const fs::path& run) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::directory_iterator(run / "frames"))
+    files[e.path().filename().string()] = read(e.path());
+  return files;
+}
+
+}  // namespace
+
+// The frames `slosh run` draws while it goes (probe rows up to each frame's time only) are the
+// ones `slosh render` draws from the finished run directory, byte for byte; so are those of a
+// resumed run, whose earlier snapshots it draws again, and those of the run straight through.
+TEST_F(Cli, FramesDrawnDuringTheRunEqualThoseOfALaterRender) {
+  const std::string scene =
+      "run scenes/baffle_les.json -j 1 --set time.fixed_dt=2e-4 --set output.probe_interval=4e-4 "
+      "--set output.snapshot_interval=2e-3 --set render.width=320 --set render.height=180 ";
+  const fs::path a = dir_ / "a", b = dir_ / "b";
+  Result r = slosh(scene + "--set time.end=0.008 --out " + quote(a.string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const json run = json::parse(read(a / "run.json"));
+  EXPECT_EQ(run["outputs"]["render"], "ok");
+  EXPECT_GT(run["timing"]["render_thread_s"].get<double>(), 0);
+  EXPECT_GE(run["timing"]["render_wait_s"].get<double>(), 0);
+  const std::map<std::string, std::string> during = frame_files(a);
+  ASSERT_EQ(during.size(), 5u) << r.output;  // t = 0, 2, 4, 6, 8 ms: one frame per snapshot
+  EXPECT_EQ(during.begin()->first, "frame_000000.png");
+  EXPECT_EQ(during.rbegin()->first, "frame_000004.png");
+  EXPECT_GT(fs::file_size(a / "video.mp4"), 0u);
+  EXPECT_TRUE(fs::exists(a / "plots" / "tip.png"));
+  EXPECT_FALSE(fs::exists(a / "live.png"));  // frames/ has them all
+
+  r = slosh("render " + quote(a.string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(frame_files(a) == during) << "a frame of the run differs from slosh render's";
+
+  r = slosh(scene + "--set time.end=0.004 --out " + quote(b.string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = slosh(scene + "--set time.end=0.008 --resume --out " + quote(b.string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(frame_files(b) == during) << "a resumed run's frames differ from the run straight through";
+}
+
+// A renderer that cannot write its frames does not stop the run: snapshots, probes and run.json
+// are kept and the exit status is the renderer's (2: the frames directory cannot be made).
+TEST_F(Cli, RenderFailureKeepsTheRun) {
+  const fs::path out = dir_ / "no frames";
+  fs::create_directories(out);
+  std::ofstream(out / "frames") << "a file where the frames directory goes";
+  const Result r = slosh(
+      "run scenes/hydrostatic.json --set time.end=0.04 --set render.width=160 "
+      "--set render.height=90 --out " + quote(out.string()));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("rendering failed"), std::string::npos) << r.output;
+  const json run = json::parse(read(out / "run.json"));
+  EXPECT_EQ(run["status"], "ok");
+  EXPECT_EQ(run["outputs"]["render"], "failed (status 2)");
+  EXPECT_EQ(run["outputs"]["snapshot_count"], 2);  // t = 0, 1/30 s
+  EXPECT_TRUE(fs::exists(out / "snapshots" / "particles_000001.vtp"));
+  EXPECT_GE(run["outputs"]["probe_rows"].get<long>(), 5);
+  EXPECT_FALSE(fs::exists(out / "video.mp4"));
+}
+
+// A failing simulation stops its render thread: the run ends with status 3, not a hang.
+TEST_F(Cli, SimulationFailureWithFramesExitsThree) {
+  const fs::path out = dir_ / "fail";
+  const Result r = slosh(
+      "run scenes/dam_break.json --set time.fixed_dt=0.02 --set resolution.l0=0.01 "
+      "--set render.width=160 --set render.height=90 --out " + quote(out.string()));
+  ASSERT_EQ(r.status, 3) << r.output;
+  const json run = json::parse(read(out / "run.json"));
+  EXPECT_EQ(run["status"], "failed");
+  EXPECT_EQ(run["outputs"]["render"], "skipped");
+  EXPECT_TRUE(fs::exists(out / "snapshots" / "particles_failed.vtp"));
 }
 #endif

@@ -208,5 +208,31 @@ TEST(Frame, ProbeStripCursorFollowsTheFrameTime) {
   EXPECT_TRUE(std::isnan(cursor_x(r.render(slosh::testing::tiny_snapshot(0.2, 0), nullptr))));
 }
 
+// The strip depends on the rows up to the frame's time only (time axis [0, t_end], a y range
+// from the rows so far): a frame drawn while the run goes, when no later row exists, equals the
+// one drawn from the whole table afterwards.
+TEST(Frame, ProbeStripIgnoresLaterRows) {
+  RenderSettings s = small_settings(ViewFrame::Lab, Field::Pressure);
+  s.probe_strip = true;
+  s.tank_height = 0.06;
+  s.t_end = 1.0;
+  FrameRenderer r(s);
+  ProbeTable all, so_far;
+  all.names = so_far.names = {"t", "tip_dx", "wave_right"};
+  all.columns.resize(3);
+  so_far.columns.resize(3);
+  for (int i = 0; i <= 100; ++i) {
+    const double t = 0.01 * i, row[3] = {t, 0.001 * t * std::sin(10 * t), 0.05 * t * t};
+    for (int c = 0; c < 3; ++c) {
+      all.columns[c].push_back(row[c]);
+      if (t <= 0.4 + 1e-12) so_far.columns[c].push_back(row[c]);
+    }
+  }
+  const Snapshot snap = slosh::testing::tiny_snapshot(0.4, 0);
+  const Image during = r.render(snap, &so_far);  // a copy: the next call reuses the image
+  const Image after = r.render(snap, &all);
+  EXPECT_TRUE(during.rgba == after.rgba);
+}
+
 }  // namespace
 }  // namespace slosh::render
