@@ -335,8 +335,8 @@ int RunFrames::finish() {
   }
   m.cv.notify_all();
   if (working && m.thread.joinable())
-    std::fprintf(stderr, "slosh render: %d of %d frames drawn while the run went; the last %d, the "
-                         "plots and video.mp4 (ffmpeg, libx264) now\n",
+    std::fprintf(stderr, "slosh render: %d of %d frames drawn while the run went; now %d more, the "
+                         "plots and video.mp4 (ffmpeg, libx264)\n",
                  m.next_index - left, m.next_index, left);
   if (m.thread.joinable()) m.thread.join();
   std::string message;
