@@ -168,6 +168,7 @@ struct RunFrames::Impl {
   bool closing = false, stopping = false;
   int code = 0;  // 2 bad input or a failed frame
   std::string error;
+  std::string live_error;  // why live.png or the plots so far could not be updated
   Times times;
   std::thread thread;
 
@@ -183,9 +184,8 @@ struct RunFrames::Impl {
     cv.notify_all();
   }
 
-  void live(render::FrameWriter& writer, const std::string& png) {
+  void live(const std::string& png) {
     namespace fs = std::filesystem;
-    writer.finish();  // the PNG is complete before it is copied
     const fs::path tmp = dir / "live.png.tmp";
     fs::copy_file(png, tmp, fs::copy_options::overwrite_existing);
     fs::rename(tmp, dir / "live.png");
@@ -228,7 +228,14 @@ struct RunFrames::Impl {
         }
         const std::string png = writer.write(frames_dir, item.first, snap, have_probes ? &probes : nullptr);
         if (fresh && live_every_s > 0 && Clock::now() >= next_live) {
-          live(writer, png);
+          writer.finish();  // the PNG is complete before it is copied (rethrows a failed write)
+          try {
+            live(png);
+          } catch (const std::exception& e) {
+            live_every_s = 0;  // once: the frames matter more than the page's preview
+            std::lock_guard<std::mutex> lock(mu);
+            live_error = e.what();
+          }
           next_live = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                          std::chrono::duration<double>(live_every_s));
         }
@@ -346,6 +353,8 @@ int RunFrames::finish() {
     code = m.code;
     message = m.error;
   }
+  if (!m.live_error.empty())
+    std::cerr << "slosh render: warning: no live frame (" << m.live_error << ")\n";
   if (code == 0) {
     // the plots from the whole of probes.csv, as `slosh render` draws them
     ProbeTable probes;
