@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -212,10 +213,15 @@ int slosh_main(int argc, char** argv) {
   if (preview) options.preview = preview_plan.record;
   if (!no_render) {
 #ifdef SLOSH_HAVE_RENDER
-    // the frames are drawn on a thread beside the simulation's; llvmpipe's own rasterizer threads
-    // would compete with the simulation's for the cores, so the render thread rasterizes itself
-    // unless LP_NUM_THREADS says otherwise (set before the first OSMesa context reads it)
-    setenv("LP_NUM_THREADS", "0", 0);
+    // the frames are drawn on a thread beside the simulation's; llvmpipe's rasterizer threads get
+    // the cores neither takes (none on two cores with two simulation threads: the render thread
+    // rasterizes itself) unless LP_NUM_THREADS says otherwise (read by the first OSMesa context)
+    long sim_threads = std::max(threads, 1);
+#ifdef SLOSH_HAVE_OMP
+    if (threads <= 0) sim_threads = omp_get_max_threads();  // OMP_NUM_THREADS's
+#endif
+    const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    setenv("LP_NUM_THREADS", std::to_string(std::max(0L, cores - sim_threads - 1)).c_str(), 0);
     options.frames = std::make_shared<slosh::RunFrames>(8, options.live_every_s);
 #else
     std::cerr << "slosh: " << kNoRenderer << " Writing the snapshots only.\n";

@@ -30,7 +30,8 @@ struct RenderRequest {
 // names the file and key), 4 ffmpeg missing or failed (the frames are kept).
 int render_run(const std::string& run_dir, const RenderRequest& req = {});
 
-// The latest frame and the probe plots of a run that is still going (RunOptions::live): draws
+// The latest frame and the probe plots of a run that is still going (RunOptions::live; `slosh
+// run` has RunFrames copy its latest frame instead): draws
 // the given snapshot into RUN_DIR/live.png and the plots of probes.csv so far into RUN_DIR/plots/
 // (both written to a temporary file and renamed, so a browser never reads half a PNG). The
 // settings come from RUN_DIR/run.json at the first call; the renderer is kept between calls.
