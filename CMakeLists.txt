@@ -13,6 +13,7 @@ option(SLOSH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SLOSH_WITH_RENDER "Build the OSMesa renderer" ON)
 option(SLOSH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SLOSH_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+option(SLOSH_WERROR "Treat the project's compiler warnings as errors (CI builds with it)" OFF)
 
 if(SLOSH_SANITIZE)
   # every UB report is an error: the tests fail on it instead of printing and going on
@@ -35,6 +36,9 @@ find_package(CLI11 REQUIRED)
 
 add_library(slosh_warnings INTERFACE)
 target_compile_options(slosh_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+if(SLOSH_WERROR)
+  target_compile_options(slosh_warnings INTERFACE -Werror)
+endif()
 
 add_subdirectory(sim)
 if(SLOSH_WITH_RENDER)
