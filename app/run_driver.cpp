@@ -16,6 +16,7 @@
 
 #include "build_info.h"
 #include "checkpoint.h"
+#include "elastic_solid.h"
 #include "html_page.h"
 #include "run_info.h"
 #include "simulation.h"
@@ -157,6 +158,7 @@ struct RunRecord {
   double simulated_s = 0;
   ParticleCounts counts;
   StageTimings stages;
+  json solid_steps = json::array();  // per solid, SolidStepCounts (elastic_solid.h)
   double n0 = 0, lambda = 0;
   long snapshots = 0, probe_rows = 0;
   long wall_crossings = 0;  // fluid particles put back inside the walls: should stay 0
@@ -185,6 +187,7 @@ struct RunRecord {
                      {"pressure", stages.pressure},
                      {"solid", stages.solid},
                      {"correction", stages.correction}}},
+                   {"solid_steps", solid_steps},
                    {"render_s", render_wall_s},
                    {"render_thread_s", render_thread.busy_s},
                    {"render_wait_s", render_thread.wait_s}};
@@ -326,6 +329,18 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     rec.steps = sim->steps();
     rec.simulated_s = sim->time();
     rec.stages = sim->timings();
+    rec.solid_steps = json::array();
+    for (int k = 0; k < sim->solid_count(); ++k) {
+      const SolidStepCounts c = sim->solid_step_counts(k);
+      rec.solid_steps.push_back({{"advances", c.advances},
+                                 {"implicit_steps", c.implicit_steps},
+                                 {"subdivided", c.subdivided},
+                                 {"newton_iterations", c.newton_iterations},
+                                 {"factorizations", c.factorizations},
+                                 {"explicit_fallbacks", c.explicit_fallbacks},
+                                 {"contact_redos", c.contact_redos},
+                                 {"explicit_substeps", c.explicit_substeps}});
+    }
     rec.wall_crossings = sim->wall_crossings();
     if (frames) rec.render_thread = frames->times();
   };

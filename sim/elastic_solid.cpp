@@ -458,10 +458,35 @@ void ElasticSolid::elastic_acceleration(Eigen::Matrix2Xd& acc) const {
   accumulate_forces(x_, acc);
 }
 
+SolidStepCounts& SolidStepCounts::operator+=(const SolidStepCounts& o) {
+  advances += o.advances;
+  implicit_steps += o.implicit_steps;
+  subdivided += o.subdivided;
+  newton_iterations += o.newton_iterations;
+  factorizations += o.factorizations;
+  explicit_fallbacks += o.explicit_fallbacks;
+  contact_redos += o.contact_redos;
+  explicit_substeps += o.explicit_substeps;
+  return *this;
+}
+
+SolidStepCounts& SolidStepCounts::operator-=(const SolidStepCounts& o) {
+  advances -= o.advances;
+  implicit_steps -= o.implicit_steps;
+  subdivided -= o.subdivided;
+  newton_iterations -= o.newton_iterations;
+  factorizations -= o.factorizations;
+  explicit_fallbacks -= o.explicit_fallbacks;
+  contact_redos -= o.contact_redos;
+  explicit_substeps -= o.explicit_substeps;
+  return *this;
+}
+
 int ElasticSolid::advance(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matrix2Xd* v_avg) {
   if (!(dt > 0)) return 0;
   if (a_ext.cols() != 0 && a_ext.cols() != n_)
     throw std::invalid_argument("ElasticSolid::advance: a_ext must be 2 x size()");
+  ++counts_.advances;
   // pieces in contact have no tangent here: a broken solid goes on in explicit sub-steps
   if (desc_.integrator == SolidIntegrator::Implicit && broken_total_ == 0)
     return advance_implicit(dt, a_ext, v_avg);
@@ -474,6 +499,7 @@ int ElasticSolid::advance_explicit(double dt, const Eigen::Matrix2Xd& a_ext,
   const bool has_ext = a_ext.cols() != 0;
   const int steps = std::max(1, static_cast<int>(std::ceil(dt / stable_dt() - 1e-9)));
   const double h = dt / steps;
+  counts_.explicit_substeps += steps;
   const double damp = 1.0 / (1.0 + opt_.damping * h);
   if (v_avg) xstart_ = x_.leftCols(n_);
   const bool breaking = desc_.break_strain.has_value();
@@ -742,7 +768,7 @@ void ElasticSolid::state_fields(Self& self, Archive& a) {
     self.xr_, self.hc_, self.fa_, self.sumg_, self.w_, self.r0_, self.ls_, self.weak_, self.L_,
     self.clamp_R_, self.clamp_t_, self.broken_all_, self.broken_free_, self.broken_total_,
     self.flag_, self.wall_contacts_, self.piece_contacts_, self.an_, self.has_acc_,
-    self.newton_iterations_, self.factorizations_, self.fallbacks_);
+    self.counts_);
   a(self.walls_.enabled, self.walls_.lo, self.walls_.hi, self.walls_.gap, self.walls_.restitution);
 }
 

@@ -27,7 +27,7 @@
 //   Time (SolidDesc::integrator): Implicit (default): one generalized-alpha step over the whole
 //   dt (Chung & Hulbert 1993, rho_inf = 0.8), Newton iterations on the tangent (elastic
 //   sum_i V B_i^T (dP/dF)_i B_i, hourglass, weak-pair springs, ghosts by the chain rule) with a
-//   sparse LDL^T of its symmetric part; solid_implicit.cpp. Explicit: symplectic Euler (paper
+//   sparse LU, a line search, and 2, 4, ... implicit steps where one fails; solid_implicit.cpp. Explicit: symplectic Euler (paper
 //   Eqs. 23-24) in sub-steps h <= cfl * min(dx, dy) / c_p, c_p = sqrt((lambda + 2 mu) / rho),
 //   the P-wave speed (250 m/s for the baffle, nu = 0.49). A broken solid (contact of its pieces)
 //   and a step that ends past a wall face take the explicit sub-steps.
@@ -106,14 +106,30 @@ struct SolidOptions {
   double contact_damping_ratio = 1.0;
   // Implicit step (solid_implicit.cpp): Newton ends when its update moves no particle by more
   // than newton_tol * spacing; the factorised tangent is refreshed at the current iterate when an
-  // update is larger than refresh_ratio times the one before; after max_iterations without
-  // convergence the step is redone in explicit sub-steps.
+  // update is larger than refresh_ratio times the one before; a step whose iteration fails
+  // (max_iterations without convergence, no decrease of the residual) is redone as 2, 4, ...
+  // implicit steps, at most 2^max_subdivisions, and then in explicit sub-steps.
   // generalized-alpha (Chung & Hulbert 1993): spectral radius at dt -> infinity, 1 = trapezoidal
   // rule (no numerical damping), < 1 damps the modes the step does not resolve
   double rho_inf = 0.8;
   double newton_tol = 1e-8;
   double refresh_ratio = 0.25;
   int max_iterations = 12;
+  int max_subdivisions = 4;
+};
+
+// What the advances of a solid did, counted since it was built (run.json timing.solid_steps).
+struct SolidStepCounts {
+  long advances = 0;            // advance() calls
+  long implicit_steps = 0;      // generalized-alpha steps, each part of a subdivided advance counted
+  long subdivided = 0;          // implicit advances taken as 2, 4, ... steps
+  long newton_iterations = 0;   // Newton updates (all implicit steps, failed ones included)
+  long factorizations = 0;      // LU factorisations of the tangent
+  long explicit_fallbacks = 0;  // implicit advances that failed at the smallest step: sub-steps
+  long contact_redos = 0;       // implicit advances ending past a wall face: redone in sub-steps
+  long explicit_substeps = 0;   // symplectic-Euler sub-steps, for whatever reason
+  SolidStepCounts& operator+=(const SolidStepCounts& o);
+  SolidStepCounts& operator-=(const SolidStepCounts& o);
 };
 
 class ElasticSolid {
@@ -169,19 +185,21 @@ class ElasticSolid {
 
   // Advances by dt (s) under the external acceleration a_ext (2 x size(), m/s^2, held constant;
   // 0 columns = none). SolidIntegrator::Implicit (the description's integrator, while no bond has
-  // broken): one trapezoidal-rule step (solid_implicit.cpp), then the wall contact and the bond
-  // check. Explicit, or once a bond has broken: n = ceil(dt / stable_dt()) equal sub-steps of
+  // broken): one generalized-alpha step (2, 4, ... where Newton fails; solid_implicit.cpp), then
+  // the wall contact and the bond check. Explicit, or once a bond has broken: n = ceil(dt / stable_dt()) equal sub-steps of
   // symplectic Euler, bonds checked and walls applied after each. If v_avg is given it receives the
   // time-averaged velocity over dt, (x(t + dt) - x(t)) / dt, 2 x size(). Returns the sub-steps
-  // (1 for an implicit step).
+  // (implicit or explicit) taken.
   int advance(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matrix2Xd* v_avg = nullptr);
   SolidIntegrator integrator() const { return desc_.integrator; }
   void set_integrator(SolidIntegrator i) { desc_.integrator = i; }
-  long newton_iterations() const { return newton_iterations_; }  // implicit steps' updates so far
-  long tangent_factorizations() const { return factorizations_; }
-  // implicit steps whose Newton iteration did not converge, redone in sub-steps (a step that
-  // ends with a particle past a wall face is redone in sub-steps too, not counted here)
-  long implicit_fallbacks() const { return fallbacks_; }
+  const SolidStepCounts& step_counts() const { return counts_; }
+  long newton_iterations() const { return counts_.newton_iterations; }
+  long tangent_factorizations() const { return counts_.factorizations; }
+  // implicit advances whose Newton iteration did not converge even in the smallest sub-steps,
+  // redone in explicit sub-steps (an advance that ends with a particle past a wall face is redone
+  // in sub-steps too, counted in step_counts().contact_redos)
+  long implicit_fallbacks() const { return counts_.explicit_fallbacks; }
   // df/dx (1/s^2 times mass: N/m per m of depth) of the elastic, hourglass and weak-pair forces
   // on the free particles at the current positions, 2 size() x 2 size(), unknowns (x_0, y_0,
   // x_1, ...); clamp ghosts enter by the chain rule. The implicit step's tangent is
@@ -220,6 +238,13 @@ class ElasticSolid {
  private:
   int advance_explicit(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matrix2Xd* v_avg);
   int advance_implicit(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matrix2Xd* v_avg);
+  enum class StepEnd { Converged, Failed, Contact };
+  // one generalized-alpha step of dt from the current state; on Failed or Contact the state is
+  // back at its start
+  StepEnd implicit_step(double dt, const Eigen::Matrix2Xd& a_ext);
+  // dt as one implicit step, or, if that fails, as two halves, each split again (depth: splits so
+  // far); *steps counts the implicit steps taken
+  StepEnd implicit_span(double dt, const Eigen::Matrix2Xd& a_ext, int depth, int* steps);
   // the terms of df/dx at positions x (all particles) as 2x2 blocks sink(row, col, block,
   // constant) on free particles, constant: the block does not depend on x (hourglass; skipped
   // unless with_constant); the calls and their order depend on the bonds only, not on x
@@ -293,8 +318,11 @@ class ElasticSolid {
   };
   std::shared_ptr<const TangentPattern> pattern_;
   TangentWork tangent_;
-  long newton_iterations_ = 0, factorizations_ = 0, fallbacks_ = 0;
-  Eigen::Matrix2Xd xn_, vn_, xc_, vc_;
+  SolidStepCounts counts_;
+  // implicit step's workspace: start of the step (xn_, vn_) and of the advance (xs_, vs_), the
+  // iterate before the update (ys_), the end (xc_, vc_), residuals and update
+  Eigen::Matrix2Xd xn_, vn_, xc_, vc_, xs_, vs_, ys_;
+  Eigen::VectorXd res_, res_trial_, update_;
   Eigen::Matrix2Xd an_;   // the implicit step's acceleration a_n, 2 x size()
   bool has_acc_ = false;  // an_ holds it (false: from the equation of motion at the next step)
 

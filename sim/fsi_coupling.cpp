@@ -165,6 +165,9 @@ int SolidCoupling::predict(double t, double dt, const TankMotion& motion, Partic
   }
   pred_ = solid_;  // copy assignment reuses the allocations
   const int steps = pred_.advance(dt, a_ext_);
+  SolidStepCounts done = pred_.step_counts();
+  done -= solid_.step_counts();
+  predict_counts_ += done;
   for (std::size_t m = 0; m < markers_.size(); ++m) {
     const int i = markers_[m];
     s.x.col(i) = marker_position(m, pred_.x());
@@ -207,7 +210,13 @@ void SolidCoupling::correct(double dt, const Eigen::Matrix2Xd& grad_p, ParticleS
 template <class Self, class Archive>
 void SolidCoupling::state_fields(Self& self, Archive& a) {
   a(self.off_, self.idx_, self.phi_, self.detached_, self.offset_, self.owner_, self.load_scale_,
-    self.x_start_, self.a_ext_, self.a_p_);
+    self.x_start_, self.a_ext_, self.a_p_, self.predict_counts_);
+}
+
+SolidStepCounts SolidCoupling::step_counts() const {
+  SolidStepCounts c = solid_.step_counts();
+  c += predict_counts_;
+  return c;
 }
 
 void SolidCoupling::save_state(StateWriter& w) const {

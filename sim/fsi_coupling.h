@@ -78,6 +78,8 @@ class SolidCoupling {
   // over it (2 x solid().size(); zero before the first step): times the particle mass, the
   // fluid's load on it
   const Eigen::Matrix2Xd& pressure_acceleration() const { return a_p_; }
+  // what the solid's advances did, the predictor's included (its copy's counts are added up here)
+  SolidStepCounts step_counts() const;
   const std::vector<int>& markers() const { return markers_; }
   // marker cell of each solid particle (index into markers()): the nearest marker in the
   // reference state while the solid is intact, the nearest marker at the start of the step once a
@@ -99,6 +101,7 @@ class SolidCoupling {
 
   ElasticSolid solid_;
   ElasticSolid pred_;  // predictor copy
+  SolidStepCounts predict_counts_;  // the predictor copies' advances so far
   std::vector<int> markers_;
   // CSR: marker m interpolates from solid particles idx_[off_[m] .. off_[m+1]) with weights phi_
   std::vector<int> off_, idx_;

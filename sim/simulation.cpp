@@ -357,6 +357,9 @@ int Simulation::solid_count() const {
 const ElasticSolid& Simulation::solid(int k) const {
   return impl_->solids.at(static_cast<std::size_t>(k)).solid();
 }
+SolidStepCounts Simulation::solid_step_counts(int k) const {
+  return impl_->solids.at(static_cast<std::size_t>(k)).step_counts();
+}
 
 ParticleCounts Simulation::counts() const {
   ParticleCounts c;

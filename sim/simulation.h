@@ -16,6 +16,7 @@
 namespace slosh {
 
 class ElasticSolid;
+struct SolidStepCounts;
 
 // Thrown by step() when the run cannot go on (solver failure, particles escaping, NaN).
 class SimulationError : public std::runtime_error {
@@ -69,6 +70,8 @@ class Simulation {
   // The scene's solids (in `solids` order) at their own spacing, for probes and tests.
   int solid_count() const;
   const ElasticSolid& solid(int k) const;
+  // what solid k's advances did so far (the predictor's and the corrector's, elastic_solid.h)
+  SolidStepCounts solid_step_counts(int k) const;
 
  private:
   struct Impl;

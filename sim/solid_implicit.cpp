@@ -1,30 +1,41 @@
 // Implicit time step of the elastic solid (ElasticSolid::advance_implicit; model in
-// elastic_solid.h): generalized-alpha (Chung & Hulbert 1993, J. Appl. Mech. 60:371) over the whole
-// step dt, with Newmark's update (Newmark 1959)
-//   x1 = x0 + dt v0 + dt^2 ((1/2 - beta) a0 + beta a1),   v1 = v0 + dt ((1 - gamma) a0 + gamma a1),
+// elastic_solid.h): generalized-alpha (Chung & Hulbert 1993, J. Appl. Mech. 60:371) over a step h,
+// with Newmark's update (Newmark 1959)
+//   x1 = x0 + h v0 + h^2 ((1/2 - beta) a0 + beta a1),   v1 = v0 + h ((1 - gamma) a0 + gamma a1),
 //   (1 - am) a1 + am a0 = f(y)/m + b - c ((1 - af) v1 + af v0),   y = (1 - af) x1 + af x0,
 //   am = (2 rho - 1)/(rho + 1), af = rho/(rho + 1), gamma = 1/2 - am + af,
 //   beta = (1 - am + af)^2 / 4,
 // b the external acceleration held over the step, c the mass-proportional damping, a0 the
 // acceleration carried from the step before (from the equation of motion when there is none).
-// Second order, unconditionally stable; rho = rho_inf is the spectral radius for dt -> infinity:
+// Second order, unconditionally stable; rho = rho_inf is the spectral radius for h -> infinity:
 // 1 is the trapezoidal rule (no numerical damping), the default 0.8 damps the modes the step does
 // not resolve (axial and thickness modes, kHz) and leaves the baffle's bending modes alone
-// (first mode: 0.002 % amplitude per period at dt = 0.5-2 ms, tests/physics/test_solid_physics.cpp).
-// With rho_inf = 1 the stiff modes are not damped: each step's predictor was then off by 1e-4 m
-// and Newton needed 6-9 iterations (measured on the baffle).
+// (first mode: 0.002 % amplitude per period at h = 0.5-2 ms, tests/physics/test_solid_physics.cpp).
 // The unknown is y; Newton's method on r(y) = (1 - am) a1 + am a0 - f(y)/m - b + c v_af with
-//   dr/dy = ((1 - am) / ((1 - af) beta dt^2) + c gamma / (beta dt)) I - (1/m) df/dy,
+//   J = dr/dy = ((1 - am) / ((1 - af) beta h^2) + c gamma / (beta h)) I - (1/m) df/dy,
 //   df/dx = -sum_i V B_i^T (dP/dF)_i B_i   (elastic, B_i = dF_i/dx, F_i linear in x)
 //           + the hourglass term's constant matrix + the weak-pair springs' tangent,
 // clamp ghosts entering by the chain rule (x_g = T X_g + sign (x_m - T X_m)). The hourglass term is
-// not a potential force, so df/dx is not symmetric; the iteration uses a sparse LDL^T of the
-// symmetric part (AMD order, symbolic analysis once per bond set), refactorised at the start of
-// each step and again when an update is not below refresh_ratio times the one before. Newton then
-// converges linearly, by a factor 0.02-0.05 per update on the baffle (4-6 updates to 1e-8 spacing).
+// not a potential force, so J is not symmetric: sparse LU of J itself (Eigen::SparseLU, COLAMD
+// column order, symbolic analysis once per bond set), refactorised at the start of each step and
+// again when an update is not below refresh_ratio times the one before (quadratic convergence
+// when refreshed each update; 6.5 updates and 1.9 factorisations per step to 1e-8 spacing in
+// scenes/baffle_les.json over its first second).
+// Start: y from a1 = a0 when a0 was carried from an implicit step; otherwise (a0 from the equation
+// of motion, e.g. after explicit sub-steps) from a1 = b - c v0: there a0 holds the stiff modes'
+// accelerations of nm-amplitude ringing (1e8 m/s^2 on the baffle), and h^2 a0 / 2 would start
+// Newton centimetres away.
+// Globalisation: each update is scaled back (halved up to 5 times) until |r|_2 decreases
+// (Armijo's test, Nocedal & Wright 2006, Sec. 3.1; the exact J's update is a descent direction of
+// |r|^2). A step whose Newton iteration fails (no decrease with a fresh J, max_iterations
+// reached, a singular J) is redone from its start as two steps of h/2 under the same load, each
+// of them split again if it fails, down to h / 2^max_subdivisions; smaller steps raise J's
+// inertia term as 1/h^2 over the negative stiffness that compressive stress gives the free
+// corners' soft modes (measured on the baffle: an eigenvalue of -(1/m) df/dy at -3.4e6 1/s^2
+// against the term's 3.9e6 at h = 1 ms). Only then are explicit sub-steps taken.
 #include <Eigen/Dense>
 #include <Eigen/OrderingMethods>
-#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -34,18 +45,16 @@
 namespace slosh {
 
 struct ElasticSolid::TangentPattern {
-  // the symmetric part of J, (J + J^T)/2, in a fill-reducing order (AMD, computed once)
-  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
-  Eigen::SparseMatrix<double> matrix;  // structure (values: scratch), permuted
-  // lower triangle only (what the LDL^T reads)
-  std::vector<double> constant;  // values of the x-independent blocks (hourglass)
-  // per entry of the x-dependent blocks, in call order: its value position k in the lower
-  // triangle, -1 - k on the diagonal
+  Eigen::SparseMatrix<double> matrix;  // structure of J (values: scratch), compressed
+  std::vector<double> constant;        // values of the x-independent blocks (hourglass)
+  // per entry of the x-dependent blocks, in call order: its value position in matrix
   std::vector<int> pos;
+  std::vector<int> diagonal;  // value position of each diagonal entry
 };
 
 struct ElasticSolid::TangentFactor {
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt;
+  // column order COLAMD, chosen once per bond set by analyzePattern
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
   bool analysed = false;
   Eigen::SparseMatrix<double> matrix;
 };
@@ -215,7 +224,7 @@ Eigen::SparseMatrix<double> ElasticSolid::force_jacobian() const {
 bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef) {
   const double s = -1.0 / mass_;
   if (!pattern_) {
-    // structure: the lower triangle of every block entry or its transpose, and the diagonal
+    // structure: every block entry and the diagonal
     auto pattern = std::make_shared<TangentPattern>();
     std::vector<Eigen::Triplet<double>> t;
     for (Eigen::Index i = 0; i < 2 * n_; ++i)
@@ -225,74 +234,55 @@ bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef) {
         for (int c = 0; c < 2; ++c)
           t.emplace_back(static_cast<int>(2 * p + a), static_cast<int>(2 * q + c), 0.0);
     });
-    Eigen::SparseMatrix<double> m(2 * n_, 2 * n_);
-    m.setFromTriplets(t.begin(), t.end());
-    const Eigen::SparseMatrix<double> sym = Eigen::SparseMatrix<double>(m.transpose()) + m;
-    Eigen::AMDOrdering<int> amd;
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
-    amd(sym.selfadjointView<Eigen::Lower>(), pinv);
-    pattern->perm = pinv.inverse();
     Eigen::SparseMatrix<double>& pm = pattern->matrix;
-    pm = sym.selfadjointView<Eigen::Lower>().twistedBy(pattern->perm);
-    pm = pm.triangularView<Eigen::Lower>();
+    pm.resize(2 * n_, 2 * n_);
+    pm.setFromTriplets(t.begin(), t.end());
     pm.makeCompressed();
-    const Eigen::VectorXi& P = pattern->perm.indices();
-    // position of entry (r, c) of J in the permuted lower triangle, and its weight in
-    // (J + J^T)/2: 1 on the diagonal, 1/2 elsewhere (its transpose lands on the same place)
     auto position = [&](int r, int c) {
-      const int pr = std::max(P(r), P(c)), pc = std::min(P(r), P(c));
-      const int* begin = pm.innerIndexPtr() + pm.outerIndexPtr()[pc];
-      const int* end = pm.innerIndexPtr() + pm.outerIndexPtr()[pc + 1];
-      return static_cast<int>(std::lower_bound(begin, end, pr) - pm.innerIndexPtr());
+      const int* begin = pm.innerIndexPtr() + pm.outerIndexPtr()[c];
+      const int* end = pm.innerIndexPtr() + pm.outerIndexPtr()[c + 1];
+      return static_cast<int>(std::lower_bound(begin, end, r) - pm.innerIndexPtr());
     };
+    for (int i = 0; i < 2 * n_; ++i) pattern->diagonal.push_back(position(i, i));
     pattern->constant.assign(static_cast<std::size_t>(pm.nonZeros()), 0.0);
     force_jacobian_blocks(x, [&](Eigen::Index p, Eigen::Index q, const Eigen::Matrix2d& b,
                                  bool constant) {
       for (int a = 0; a < 2; ++a)
         for (int c = 0; c < 2; ++c) {
-          const int r = static_cast<int>(2 * p + a), col = static_cast<int>(2 * q + c);
-          const int k = position(r, col);
+          const int k = position(static_cast<int>(2 * p + a), static_cast<int>(2 * q + c));
           if (constant)
-            pattern->constant[static_cast<std::size_t>(k)] += (r == col ? s : 0.5 * s) * b(a, c);
+            pattern->constant[static_cast<std::size_t>(k)] += s * b(a, c);
           else
-            pattern->pos.push_back(r == col ? -1 - k : k);
+            pattern->pos.push_back(k);
         }
     });
     pattern_ = std::move(pattern);
   }
   TangentFactor& f = *tangent_.factor;
-  // lower triangle of (J + J^T)/2, J = coef I - df/dx / m
+  // J = coef I - df/dx / m
   if (f.matrix.nonZeros() != pattern_->matrix.nonZeros()) f.matrix = pattern_->matrix;
   double* v = f.matrix.valuePtr();
   std::copy(pattern_->constant.begin(), pattern_->constant.end(), v);
   const int* pos = pattern_->pos.data();
-  const double h = 0.5 * s;
   force_jacobian_blocks(
       x,
       [&](Eigen::Index, Eigen::Index, const Eigen::Matrix2d& b, bool) {
         for (int a = 0; a < 2; ++a)
-          for (int c = 0; c < 2; ++c) {
-            const int k = *pos++;
-            if (k >= 0)
-              v[k] += h * b(a, c);
-            else
-              v[-1 - k] += s * b(a, c);
-          }
+          for (int c = 0; c < 2; ++c) v[*pos++] += s * b(a, c);
       },
       false);
-  f.matrix.diagonal().array() += coef;
+  for (const int k : pattern_->diagonal) v[k] += coef;
   if (!f.analysed) {
-    f.ldlt.analyzePattern(f.matrix);
+    f.lu.analyzePattern(f.matrix);
     f.analysed = true;
   }
-  f.ldlt.factorize(f.matrix);
-  if (f.ldlt.info() != Eigen::Success) return false;
-  ++factorizations_;
+  f.lu.factorize(f.matrix);
+  if (f.lu.info() != Eigen::Success) return false;
+  ++counts_.factorizations;
   return true;
 }
 
-int ElasticSolid::advance_implicit(double dt, const Eigen::Matrix2Xd& a_ext,
-                                   Eigen::Matrix2Xd* v_avg) {
+ElasticSolid::StepEnd ElasticSolid::implicit_step(double dt, const Eigen::Matrix2Xd& a_ext) {
   const bool has_ext = a_ext.cols() != 0;
   const double c = opt_.damping;
   const double rho = opt_.rho_inf;
@@ -302,7 +292,8 @@ int ElasticSolid::advance_implicit(double dt, const Eigen::Matrix2Xd& a_ext,
   const double coef = (1 - am) / ((1 - af) * beta * dt * dt) + c * gamma / (beta * dt);
   xn_ = x_.leftCols(n_);
   vn_ = v_.leftCols(n_);
-  if (!has_acc_) {
+  const bool carried = has_acc_;
+  if (!carried) {
     // no acceleration carried (first step, or after set_positions / an explicit step): the
     // equation of motion at the start under this step's load
     compute_stress(x_);
@@ -310,63 +301,111 @@ int ElasticSolid::advance_implicit(double dt, const Eigen::Matrix2Xd& a_ext,
     if (has_ext) an_ += a_ext;
     an_ -= c * vn_;
   }
-  // start: a_{n+1} = a_n
-  x_.leftCols(n_) = xn_ + dt * vn_ + (0.5 * dt * dt) * an_;
+  // start (see the header)
+  if (carried) {
+    x_.leftCols(n_) = xn_ + dt * vn_ + (0.5 * dt * dt) * an_;
+  } else {
+    x_.leftCols(n_) = xn_ + dt * vn_ - (0.5 * dt * dt * c) * vn_;
+    if (has_ext) x_.leftCols(n_) += (0.5 * dt * dt) * a_ext;
+  }
   x_.leftCols(n_) = (1 - af) * x_.leftCols(n_) + af * xn_;
   update_ghosts();
   const double tol = opt_.newton_tol * spacing_;
   const Eigen::Index dof = 2 * n_;
-  Eigen::VectorXd r(dof), dy(dof);
+  Eigen::VectorXd& r = res_;
+  Eigen::VectorXd& rt = res_trial_;
+  Eigen::VectorXd& dy = update_;
+  r.resize(dof);
+  rt.resize(dof);
   // a_{n+1} from y: x_{n+1} = (y - af x_n) / (1 - af), Newmark's x_{n+1} solved for a_{n+1}
   auto acceleration = [&](Eigen::Index i, int d) {
     const double x1 = (x_(d, i) - af * xn_(d, i)) / (1 - af);
     return (x1 - xn_(d, i) - dt * vn_(d, i) - dt * dt * (0.5 - beta) * an_(d, i)) /
            (beta * dt * dt);
   };
-  double last = std::numeric_limits<double>::infinity();
-  bool refresh = true, converged = false;  // a fresh tangent at the start of each step
-  for (int it = 0; it < opt_.max_iterations && !converged; ++it) {
+  // r = a_{n+1-am} - f(y)/m - b + c v_{n+1-af} at the current y; returns |r|_2
+  auto residual = [&](Eigen::VectorXd& out) {
     compute_stress(x_);
     accumulate_forces(x_, acc_);  // f(y) / m
-    // r = a_{n+1-am} - f(y)/m - b + c v_{n+1-af}
     for (Eigen::Index i = 0; i < n_; ++i)
       for (int d = 0; d < 2; ++d) {
         const double a1 = acceleration(i, d);
         const double v1 = vn_(d, i) + dt * ((1 - gamma) * an_(d, i) + gamma * a1);
         const double a_m = (1 - am) * a1 + am * an_(d, i);
         const double v_f = (1 - af) * v1 + af * vn_(d, i);
-        r(2 * i + d) = a_m - acc_(d, i) - (has_ext ? a_ext(d, i) : 0.0) + c * v_f;
+        out(2 * i + d) = a_m - acc_(d, i) - (has_ext ? a_ext(d, i) : 0.0) + c * v_f;
       }
-    if (refresh && !factorize_tangent(x_, coef)) break;
-    dy = pattern_->perm.transpose() * tangent_.factor->ldlt.solve(pattern_->perm * r);
-    const double size = dy.lpNorm<Eigen::Infinity>() / (1 - af);  // of the update of x_{n+1}
-    if (!std::isfinite(size)) break;
-    for (Eigen::Index i = 0; i < n_; ++i) {
-      x_(0, i) -= dy(2 * i);
-      x_(1, i) -= dy(2 * i + 1);
-    }
-    update_ghosts();
-    ++newton_iterations_;
-    converged = size <= tol;
-    refresh = size > opt_.refresh_ratio * last;
-    last = size;
-  }
-  bool contact = false;
-  if (converged && walls_.enabled) {
-    // a particle past a wall face: the contact needs the sub-steps (a projection after a whole
-    // step pushes the block's contact row into the rest and drives it off)
-    xc_ = (x_.leftCols(n_) - af * xn_) / (1 - af);
-    vc_ = vn_;
-    contact = apply_wall_contact(walls_, xc_, vc_) > 0;
-  }
-  if (!converged || contact) {
-    // no implicit step: redo it in explicit sub-steps from the start
-    if (!contact) ++fallbacks_;
+    return out.norm();
+  };
+  auto restore = [&] {
     x_.leftCols(n_) = xn_;
     v_.leftCols(n_) = vn_;
     update_ghosts();
-    has_acc_ = false;
-    return advance_explicit(dt, a_ext, v_avg);
+    return StepEnd::Failed;
+  };
+  double norm = residual(r);
+  double last = std::numeric_limits<double>::infinity();
+  bool refresh = true, converged = false;  // a fresh tangent at the start of each step
+  for (int it = 0; it < opt_.max_iterations && !converged; ++it) {
+    if (!std::isfinite(norm)) return restore();
+    const bool fresh = refresh;
+    if (refresh && !factorize_tangent(x_, coef)) return restore();
+    dy = tangent_.factor->lu.solve(r);
+    const double size = dy.lpNorm<Eigen::Infinity>() / (1 - af);  // of the update of x_{n+1}
+    if (!std::isfinite(size)) return restore();
+    ++counts_.newton_iterations;
+    ys_ = x_.leftCols(n_);
+    if (size <= tol) {
+      for (Eigen::Index i = 0; i < n_; ++i) {
+        x_(0, i) -= dy(2 * i);
+        x_(1, i) -= dy(2 * i + 1);
+      }
+      update_ghosts();
+      converged = true;
+      break;
+    }
+    // backtracking on |r|_2 (Armijo's test; dy is a descent direction of |r|^2 for the exact
+    // tangent)
+    double lambda = 1, trial = norm;
+    bool accepted = false;
+    for (int k = 0; k < 6; ++k) {
+      for (Eigen::Index i = 0; i < n_; ++i) {
+        x_(0, i) = ys_(0, i) - lambda * dy(2 * i);
+        x_(1, i) = ys_(1, i) - lambda * dy(2 * i + 1);
+      }
+      update_ghosts();
+      trial = residual(rt);
+      if (trial <= (1 - 1e-4 * lambda) * norm) {
+        accepted = true;
+        break;
+      }
+      lambda *= 0.5;
+    }
+    if (!accepted) {
+      if (fresh) return restore();
+      // a stale tangent's update need not descend: back to y, refactorise there
+      x_.leftCols(n_) = ys_;
+      update_ghosts();
+      refresh = true;
+      residual(r);
+      continue;
+    }
+    r.swap(rt);
+    norm = trial;
+    refresh = lambda < 1 || size > opt_.refresh_ratio * last;
+    last = size;
+  }
+  if (!converged) return restore();
+  xc_ = (x_.leftCols(n_) - af * xn_) / (1 - af);
+  if (walls_.enabled) {
+    // a particle past a wall face: the contact needs the sub-steps (a projection after a whole
+    // step pushes the block's contact row into the rest and drives it off)
+    ys_ = xc_;
+    vc_ = vn_;
+    if (apply_wall_contact(walls_, ys_, vc_) > 0) {
+      restore();
+      return StepEnd::Contact;
+    }
   }
   for (Eigen::Index i = 0; i < n_; ++i)
     for (int d = 0; d < 2; ++d) {
@@ -376,11 +415,44 @@ int ElasticSolid::advance_implicit(double dt, const Eigen::Matrix2Xd& a_ext,
     }
   an_ = acc_;
   has_acc_ = true;
-  x_.leftCols(n_) = (x_.leftCols(n_) - af * xn_) / (1 - af);
+  x_.leftCols(n_) = xc_;
   update_ghosts();
+  return StepEnd::Converged;
+}
+
+ElasticSolid::StepEnd ElasticSolid::implicit_span(double dt, const Eigen::Matrix2Xd& a_ext,
+                                                  int depth, int* steps) {
+  const StepEnd end = implicit_step(dt, a_ext);
+  if (end == StepEnd::Converged) {
+    ++*steps;
+    return end;
+  }
+  if (end == StepEnd::Contact || depth >= opt_.max_subdivisions) return end;
+  const StepEnd first = implicit_span(0.5 * dt, a_ext, depth + 1, steps);
+  if (first != StepEnd::Converged) return first;
+  return implicit_span(0.5 * dt, a_ext, depth + 1, steps);
+}
+
+int ElasticSolid::advance_implicit(double dt, const Eigen::Matrix2Xd& a_ext,
+                                   Eigen::Matrix2Xd* v_avg) {
+  xs_ = x_.leftCols(n_);
+  vs_ = v_.leftCols(n_);
+  int steps = 0;
+  const StepEnd end = implicit_span(dt, a_ext, 0, &steps);
+  if (end != StepEnd::Converged) {
+    // no implicit step: redo it in explicit sub-steps from the start
+    ++(end == StepEnd::Failed ? counts_.explicit_fallbacks : counts_.contact_redos);
+    x_.leftCols(n_) = xs_;
+    v_.leftCols(n_) = vs_;
+    update_ghosts();
+    has_acc_ = false;
+    return advance_explicit(dt, a_ext, v_avg);
+  }
+  if (steps > 1) ++counts_.subdivided;
+  counts_.implicit_steps += steps;
   if (desc_.break_strain) update_bonds();
-  if (v_avg) *v_avg = (x_.leftCols(n_) - xn_) / dt;
-  return 1;
+  if (v_avg) *v_avg = (x_.leftCols(n_) - xs_) / dt;
+  return steps;
 }
 
 }  // namespace slosh
