@@ -53,17 +53,19 @@ struct ElasticSolid::TangentPattern {
 };
 
 struct ElasticSolid::TangentFactor {
-  // column order COLAMD, chosen once per bond set by analyzePattern
+  // column order COLAMD, chosen by analyzePattern once per pattern (the one held here)
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  bool analysed = false;
+  std::shared_ptr<const TangentPattern> analysed;
   Eigen::SparseMatrix<double> matrix;
 };
 
+// The factor is workspace: refactorised at the start of every step, so a copy need not carry it.
+// Assignment keeps the target's own, whose symbolic analysis still serves when the pattern is the
+// same (the predictor's copy of the solid, every fluid step).
 ElasticSolid::TangentWork::TangentWork() : factor(std::make_unique<TangentFactor>()) {}
 ElasticSolid::TangentWork::~TangentWork() = default;
 ElasticSolid::TangentWork::TangentWork(const TangentWork&) : TangentWork() {}
 ElasticSolid::TangentWork& ElasticSolid::TangentWork::operator=(const TangentWork&) {
-  factor = std::make_unique<TangentFactor>();
   return *this;
 }
 
@@ -259,8 +261,12 @@ bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef) {
     pattern_ = std::move(pattern);
   }
   TangentFactor& f = *tangent_.factor;
+  if (f.analysed != pattern_) {
+    f.matrix = pattern_->matrix;
+    f.lu.analyzePattern(f.matrix);
+    f.analysed = pattern_;
+  }
   // J = coef I - df/dx / m
-  if (f.matrix.nonZeros() != pattern_->matrix.nonZeros()) f.matrix = pattern_->matrix;
   double* v = f.matrix.valuePtr();
   std::copy(pattern_->constant.begin(), pattern_->constant.end(), v);
   const int* pos = pattern_->pos.data();
@@ -272,10 +278,6 @@ bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef) {
       },
       false);
   for (const int k : pattern_->diagonal) v[k] += coef;
-  if (!f.analysed) {
-    f.lu.analyzePattern(f.matrix);
-    f.analysed = true;
-  }
   f.lu.factorize(f.matrix);
   if (f.lu.info() != Eigen::Success) return false;
   ++counts_.factorizations;
