@@ -14,11 +14,14 @@ of its colour bar. --frame lab (default: the run's render.frame) draws the tank 
 point array position_lab; tank draws the stored tank-frame points. --time picks the snapshot
 nearest T seconds (default: the first); --screenshot saves that view as a PNG of the run's
 render.width x render.height and exits; --animation saves one PNG per snapshot (FILE.0000.png
-...). Without either, pvpython opens an interactive window.
+...), creating FILE's folder if needed. Without either, pvpython opens an interactive window.
+Headless: `xvfb-run -a pvbatch scripts/paraview_open.py RUN_DIR --screenshot FILE.png` (Debian's
+ParaView draws through X). Exit status 0; 2 bad arguments or run directory; 4 no image written.
 
 The snapshot format and every array's unit: docs/USAGE.md "Output formats".
 """
 
+import glob
 import json
 import os
 import sys
@@ -47,6 +50,7 @@ YLORRD = [(r / 255.0, g / 255.0, b / 255.0) for r, g, b in YLORRD]
 YLORRD_AT = [k / 8.0 for k in range(9)]
 
 BACKGROUND = [0.97, 0.97, 0.96]
+TEXT = [0.13, 0.13, 0.13]  # the palette's text is white: dark text on the light background
 WALL_GREY = [0.60, 0.60, 0.60]
 
 
@@ -156,6 +160,8 @@ def coloured(pv, display, view, array, anchors, positions, value_range, title):
     set_if(lut, "AboveRangeColor", list(anchors[-1]))
     bar = pv.GetScalarBar(lut, view)
     bar.Title = title
+    set_if(bar, "TitleColor", TEXT)
+    set_if(bar, "LabelColor", TEXT)
     set_if(bar, "ComponentTitle", "")
     set_if(bar, "DrawAboveRangeSwatch", 1)
     set_if(bar, "AboveRangeAnnotation", "above %g" % hi)
@@ -183,6 +189,14 @@ def main(argv):
     if not os.path.isfile(pvd):
         usage("no snapshot series " + pvd)
     frame = opts["frame"] or run["frame"]
+    out = opts["screenshot"] or opts["animation"]
+    if out:
+        folder = os.path.dirname(os.path.abspath(out))
+        try:
+            os.makedirs(folder, exist_ok=True)
+        except OSError as e:
+            sys.stderr.write("paraview_open.py: cannot create %s: %s\n" % (folder, e))
+            sys.exit(4)
 
     import paraview.simple as pv  # pvpython's; imported here so --help works anywhere
 
@@ -206,7 +220,7 @@ def main(argv):
     fluid, wall, solid = (keep_kind(pv, source, k) for k in (FLUID, WALL, SOLID))
     l0_half = 0.002
     walls = discs(pv, wall, view, radius_of(wall, l0_half))
-    pv.ColorBy(walls, None)
+    walls.ColorArrayName = ["POINTS", ""]  # one colour (ColorBy(.., None) fails on a fresh display)
     walls.AmbientColor = WALL_GREY
     walls.DiffuseColor = WALL_GREY
     fluid_discs = discs(pv, fluid, view, radius_of(fluid, l0_half))
@@ -222,7 +236,8 @@ def main(argv):
         title.ArrayAssociation = "Field Data"
         title.Expression = ("'%s   t = %%.3f s   roll = %%+.2f deg' %% (TimeValue[0], RollDeg[0])"
                             % run["name"].replace("'", ""))
-        pv.Show(title, view)
+        text = pv.Show(title, view)
+        set_if(text, "Color", TEXT)
     except AttributeError:
         pass
 
@@ -244,10 +259,24 @@ def main(argv):
     view.CameraParallelScale = 0.5 * max(run["tank_height"] + 2 * m,
                                          (run["tank_width"] + 2 * m) / aspect) * 1.15
 
-    if opts["screenshot"]:
-        pv.SaveScreenshot(opts["screenshot"], view, ImageResolution=[run["width"], run["height"]])
-    elif opts["animation"]:
-        pv.SaveAnimation(opts["animation"], view, ImageResolution=[run["width"], run["height"]])
+    size = [run["width"], run["height"]]
+    if out:
+        stem, ext = os.path.splitext(out)
+        series = glob.escape(stem) + ".[0-9]*" + ext
+        for old in ([out] if opts["screenshot"] else glob.glob(series)):
+            if os.path.isfile(old):
+                os.remove(old)  # so that an image left by an earlier call is not taken for this one's
+        if opts["screenshot"]:
+            pv.SaveScreenshot(out, view, ImageResolution=size)
+            written = [out] if os.path.isfile(out) else []
+        else:
+            pv.SaveAnimation(out, view, ImageResolution=size)
+            written = glob.glob(series)
+        # ParaView reports a failed write on its log only: the files say whether it worked
+        if not written:
+            sys.stderr.write("paraview_open.py: ParaView wrote no image to %s\n" % out)
+            sys.stderr.flush()
+            os._exit(4)  # sys.exit's teardown of the render window would make the status 1
     else:
         pv.Render(view)
         if hasattr(pv, "Interact"):

@@ -1,5 +1,6 @@
 """paraview.simple stand-in: every function returns a proxy that takes any property; calls and
-property assignments are appended, one JSON object a line, to the file named by PARAVIEW_STUB_LOG."""
+property assignments are appended, one JSON object a line, to the file named by PARAVIEW_STUB_LOG;
+SaveScreenshot and SaveAnimation write an empty file where ParaView writes its images."""
 import json
 import os
 
@@ -43,6 +44,17 @@ class Proxy:
             _log({"method": self._kind + "." + name, "args": args, "kwargs": kwargs})
             return Proxy(name)
         return method
+
+
+def SaveScreenshot(filename, *args, **params):
+    _log({"call": "SaveScreenshot", "args": [filename] + list(args), "params": params})
+    open(filename, "w").close()
+
+
+def SaveAnimation(filename, *args, **params):
+    _log({"call": "SaveAnimation", "args": [filename] + list(args), "params": params})
+    stem, ext = os.path.splitext(filename)
+    open(stem + ".0000" + ext, "w").close()
 
 
 def __getattr__(name):
