@@ -7,7 +7,9 @@
 #   EXTRA="--set resolution.l0=0.008" END=0.5 bash scripts/paper.sh   # a quick look (the baffle
 #                                         # needs l0 <= 4 mm: coarser scenes are refused)
 # Every scene runs once (into OUT/runs); each comparison reuses those runs. Rerunning the script
-# reuses finished runs of unchanged scenes.
+# reuses finished runs of unchanged scenes. A run whose simulation fails (the original PPE, Eq. 8,
+# blows up early at the adaptive step) is shown up to its failure; the script then goes on and
+# exits 3 at the end.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -21,9 +23,17 @@ mkdir -p "$OUT"
 OUT="$(cd "$OUT" && pwd)"
 S="$ROOT/scenes"
 SETS=(--set "time.end=$END" "${EXTRA_ARGS[@]}")
+FAILED=0
+
+# slosh compare; its status 3 (a run's simulation failed, the rest written) is noted, not fatal
+compare() {
+  local status=0
+  "$SLOSH" compare "$@" || status=$?
+  if [ "$status" -eq 3 ]; then FAILED=1; elif [ "$status" -ne 0 ]; then exit "$status"; fi
+}
 
 # every scene once, side by side
-"$SLOSH" compare "$S/no_baffle.json" "$S/baffle_laminar.json" "$S/baffle_les.json" \
+compare "$S/no_baffle.json" "$S/baffle_laminar.json" "$S/baffle_les.json" \
   "$S/baffle_les_original_ppe.json" "$S/baffle_damage.json" --out "$OUT/runs" --jobs "$JOBS" "${SETS[@]}"
 
 # the pairs, each in its own directory; the runs are links to the ones above (reused, not rerun)
@@ -31,7 +41,7 @@ compare_pair() {
   local dir="$1" a="$2" b="$3"
   mkdir -p "$OUT/$dir"
   for s in "$a" "$b"; do ln -sfn "../runs/$s" "$OUT/$dir/$s"; done
-  "$SLOSH" compare "$S/$a.json" "$S/$b.json" --out "$OUT/$dir" --jobs "$JOBS" "${SETS[@]}"
+  compare "$S/$a.json" "$S/$b.json" --out "$OUT/$dir" --jobs "$JOBS" "${SETS[@]}"
 }
 compare_pair baffle_vs_none no_baffle baffle_laminar
 compare_pair laminar_vs_les baffle_laminar baffle_les
@@ -82,3 +92,7 @@ HTML
   echo "</body></html>"
 } > "$OUT/index.html"
 echo "paper.sh: wrote $OUT/index.html"
+if [ "$FAILED" -ne 0 ]; then
+  echo "paper.sh: a run failed (its run.log in $OUT/runs says when and why)" >&2
+  exit 3
+fi
