@@ -12,6 +12,7 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$ROOT"
 export END="${END:-2.8}" JOBS="${JOBS:-1}" OUT="${OUT:-out/paper}"
 MEDIA="${MEDIA:-media}"
+mkdir -p "$MEDIA"
 command -v ffmpeg > /dev/null || { echo "gallery.sh: ffmpeg not installed (scripts/install-deps.sh)" >&2; exit 2; }
 nice -n 10 bash scripts/paper.sh || [ $? -eq 3 ]   # 3: a run failed, shown up to its failure
 
