@@ -27,7 +27,7 @@
 //   Time (SolidDesc::integrator): Implicit (default): one generalized-alpha step over the whole
 //   dt (Chung & Hulbert 1993, rho_inf = 0.8), Newton iterations on the tangent (elastic
 //   sum_i V B_i^T (dP/dF)_i B_i, hourglass, weak-pair springs, ghosts by the chain rule) with a
-//   sparse LU, a line search, and 2, 4, ... implicit steps where one fails; solid_implicit.cpp. Explicit: symplectic Euler (paper
+//   banded LU, a line search, and 2, 4, ... implicit steps where one fails; solid_implicit.cpp. Explicit: symplectic Euler (paper
 //   Eqs. 23-24) in sub-steps h <= cfl * min(dx, dy) / c_p, c_p = sqrt((lambda + 2 mu) / rho),
 //   the P-wave speed (250 m/s for the baffle, nu = 0.49). A broken solid (contact of its pieces)
 //   and a step that ends past a wall face take the explicit sub-steps.
@@ -252,6 +252,7 @@ class ElasticSolid {
   void force_jacobian_blocks(const Eigen::Matrix2Xd& x, Sink&& sink, bool with_constant = true) const;
   Eigen::Matrix<double, 4, 4> stress_tangent(const Eigen::Matrix2d& F) const;  // dP/dF
   bool factorize_tangent(const Eigen::Matrix2Xd& x, double coef);  // false: singular
+  void solve_tangent(const Eigen::VectorXd& r, Eigen::VectorXd& dy) const;  // J dy = r
   void build_bonds();
   void update_correction();  // L_i, weak flags, gradient weights G_ij
   void build_mirror();
@@ -304,7 +305,7 @@ class ElasticSolid {
   SelfContactWork pieces_work_;
   long piece_contacts_ = 0;
 
-  // implicit step: the sparsity pattern of the tangent (fixed while no bond breaks; immutable, so
+  // implicit step: the band layout of the tangent (fixed while no bond breaks; immutable, so
   // copies of the solid share it) and its factorisation (workspace: refactorised at the start of
   // every step, so a copy starts empty and a checkpoint holds none)
   struct TangentPattern;
@@ -323,6 +324,7 @@ class ElasticSolid {
   // iterate before the update (ys_), the end (xc_, vc_), residuals and update
   Eigen::Matrix2Xd xn_, vn_, xc_, vc_, xs_, vs_, ys_;
   Eigen::VectorXd res_, res_trial_, update_;
+  mutable Eigen::VectorXd solve_work_;
   Eigen::Matrix2Xd an_;   // the implicit step's acceleration a_n, 2 x size()
   bool has_acc_ = false;  // an_ holds it (false: from the equation of motion at the next step)
 

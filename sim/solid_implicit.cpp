@@ -16,11 +16,13 @@
 //   df/dx = -sum_i V B_i^T (dP/dF)_i B_i   (elastic, B_i = dF_i/dx, F_i linear in x)
 //           + the hourglass term's constant matrix + the weak-pair springs' tangent,
 // clamp ghosts entering by the chain rule (x_g = T X_g + sign (x_m - T X_m)). The hourglass term is
-// not a potential force, so J is not symmetric: sparse LU of J itself (Eigen::SparseLU, COLAMD
-// column order, symbolic analysis once per bond set), refactorised at the start of each step and
-// again when an update is not below refresh_ratio times the one before (quadratic convergence
-// when refreshed each update; 6.5 updates and 1.9 factorisations per step to 1e-8 spacing in
-// scenes/baffle_les.json over its first second).
+// not a potential force, so J is not symmetric: LU of J itself with partial pivoting, as a band
+// matrix (LAPACK's dgbtf2; Golub & Van Loan 2013, Sec. 4.3): the unknowns in lattice order along
+// the solid's long side, so the band is the stencil's reach across the short side (33 for the
+// baffle at l0 = 4 mm, 456 unknowns; 7x faster there than Eigen::SparseLU). Refactorised at the
+// start of each step and again when an update is not below refresh_ratio times the one before
+// (quadratic convergence when refreshed each update; 6.5 updates and 1.9 factorisations per step
+// to 1e-8 spacing in scenes/baffle_les.json over its first second).
 // Start: y from a1 = a0 when a0 was carried from an implicit step; otherwise (a0 from the equation
 // of motion, e.g. after explicit sub-steps) from a1 = b - c v0: there a0 holds the stiff modes'
 // accelerations of nm-amplitude ringing (1e8 m/s^2 on the baffle), and h^2 a0 / 2 would start
@@ -34,8 +36,6 @@
 // corners' soft modes (measured on the baffle: an eigenvalue of -(1/m) df/dy at -3.4e6 1/s^2
 // against the term's 3.9e6 at h = 1 ms). Only then are explicit sub-steps taken.
 #include <Eigen/Dense>
-#include <Eigen/OrderingMethods>
-#include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -45,23 +45,23 @@
 namespace slosh {
 
 struct ElasticSolid::TangentPattern {
-  Eigen::SparseMatrix<double> matrix;  // structure of J (values: scratch), compressed
-  std::vector<double> constant;        // values of the x-independent blocks (hourglass)
-  // per entry of the x-dependent blocks, in call order: its value position in matrix
+  // J in band storage (LAPACK's layout with room for the pivoting's fill): entry (i, j) of the
+  // reordered J at band[(kl + ku + i - j) + j * ld], ld = 2 kl + ku + 1
+  int n = 0, kl = 0, ku = 0, ld = 0;
+  std::vector<int> order;        // dof -> its row and column in the band
+  std::vector<double> constant;  // the x-independent blocks (hourglass) in band storage
+  // per entry of the x-dependent blocks, in call order: its position in band storage
   std::vector<int> pos;
-  std::vector<int> diagonal;  // value position of each diagonal entry
+  std::vector<int> diagonal;  // position of each diagonal entry
 };
 
 struct ElasticSolid::TangentFactor {
-  // column order COLAMD, chosen by analyzePattern once per pattern (the one held here)
-  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-  std::shared_ptr<const TangentPattern> analysed;
-  Eigen::SparseMatrix<double> matrix;
+  std::vector<double> band;  // LU of J in place (TangentPattern's layout)
+  std::vector<int> pivot;    // row interchanged with row j at elimination step j
 };
 
-// The factor is workspace: refactorised at the start of every step, so a copy need not carry it.
-// Assignment keeps the target's own, whose symbolic analysis still serves when the pattern is the
-// same (the predictor's copy of the solid, every fluid step).
+// The factor is workspace: refactorised at the start of every step, so a copy need not carry it
+// (assignment keeps the target's own allocation).
 ElasticSolid::TangentWork::TangentWork() : factor(std::make_unique<TangentFactor>()) {}
 ElasticSolid::TangentWork::~TangentWork() = default;
 ElasticSolid::TangentWork::TangentWork(const TangentWork&) : TangentWork() {}
@@ -226,50 +226,62 @@ Eigen::SparseMatrix<double> ElasticSolid::force_jacobian() const {
 bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef) {
   const double s = -1.0 / mass_;
   if (!pattern_) {
-    // structure: every block entry and the diagonal
     auto pattern = std::make_shared<TangentPattern>();
-    std::vector<Eigen::Triplet<double>> t;
-    for (Eigen::Index i = 0; i < 2 * n_; ++i)
-      t.emplace_back(static_cast<int>(i), static_cast<int>(i), 0.0);
+    TangentPattern& pt = *pattern;
+    // order of the unknowns: the lattice's rows (i = iy nx + ix) or its columns, whichever gives
+    // the narrower band (the long side runs down the band)
+    const int n = static_cast<int>(2 * n_);
+    std::vector<int> by_column(static_cast<std::size_t>(n));
+    for (int iy = 0; iy < ny_; ++iy)
+      for (int ix = 0; ix < nx_; ++ix)
+        for (int d = 0; d < 2; ++d)
+          by_column[static_cast<std::size_t>(2 * (iy * nx_ + ix) + d)] = 2 * (ix * ny_ + iy) + d;
+    long width_rows = 0, width_columns = 0;
     force_jacobian_blocks(x, [&](Eigen::Index p, Eigen::Index q, const Eigen::Matrix2d&, bool) {
       for (int a = 0; a < 2; ++a)
-        for (int c = 0; c < 2; ++c)
-          t.emplace_back(static_cast<int>(2 * p + a), static_cast<int>(2 * q + c), 0.0);
+        for (int c = 0; c < 2; ++c) {
+          const int r = static_cast<int>(2 * p + a), col = static_cast<int>(2 * q + c);
+          width_rows = std::max<long>(width_rows, std::abs(r - col));
+          width_columns = std::max<long>(
+              width_columns, std::abs(by_column[static_cast<std::size_t>(r)] -
+                                      by_column[static_cast<std::size_t>(col)]));
+        }
     });
-    Eigen::SparseMatrix<double>& pm = pattern->matrix;
-    pm.resize(2 * n_, 2 * n_);
-    pm.setFromTriplets(t.begin(), t.end());
-    pm.makeCompressed();
+    pt.n = n;
+    if (width_columns < width_rows) {
+      pt.order = by_column;
+    } else {
+      pt.order.resize(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) pt.order[static_cast<std::size_t>(i)] = i;
+    }
+    pt.kl = pt.ku = static_cast<int>(std::min(width_rows, width_columns));
+    pt.ld = 2 * pt.kl + pt.ku + 1;
+    const int kv = pt.kl + pt.ku;
     auto position = [&](int r, int c) {
-      const int* begin = pm.innerIndexPtr() + pm.outerIndexPtr()[c];
-      const int* end = pm.innerIndexPtr() + pm.outerIndexPtr()[c + 1];
-      return static_cast<int>(std::lower_bound(begin, end, r) - pm.innerIndexPtr());
+      const int i = pt.order[static_cast<std::size_t>(r)], j = pt.order[static_cast<std::size_t>(c)];
+      return (kv + i - j) + j * pt.ld;
     };
-    for (int i = 0; i < 2 * n_; ++i) pattern->diagonal.push_back(position(i, i));
-    pattern->constant.assign(static_cast<std::size_t>(pm.nonZeros()), 0.0);
+    pt.constant.assign(static_cast<std::size_t>(pt.ld) * static_cast<std::size_t>(n), 0.0);
+    for (int i = 0; i < n; ++i) pt.diagonal.push_back(position(i, i));
     force_jacobian_blocks(x, [&](Eigen::Index p, Eigen::Index q, const Eigen::Matrix2d& b,
                                  bool constant) {
       for (int a = 0; a < 2; ++a)
         for (int c = 0; c < 2; ++c) {
           const int k = position(static_cast<int>(2 * p + a), static_cast<int>(2 * q + c));
           if (constant)
-            pattern->constant[static_cast<std::size_t>(k)] += s * b(a, c);
+            pt.constant[static_cast<std::size_t>(k)] += s * b(a, c);
           else
-            pattern->pos.push_back(k);
+            pt.pos.push_back(k);
         }
     });
     pattern_ = std::move(pattern);
   }
+  const TangentPattern& pt = *pattern_;
   TangentFactor& f = *tangent_.factor;
-  if (f.analysed != pattern_) {
-    f.matrix = pattern_->matrix;
-    f.lu.analyzePattern(f.matrix);
-    f.analysed = pattern_;
-  }
   // J = coef I - df/dx / m
-  double* v = f.matrix.valuePtr();
-  std::copy(pattern_->constant.begin(), pattern_->constant.end(), v);
-  const int* pos = pattern_->pos.data();
+  f.band = pt.constant;
+  double* v = f.band.data();
+  const int* pos = pt.pos.data();
   force_jacobian_blocks(
       x,
       [&](Eigen::Index, Eigen::Index, const Eigen::Matrix2d& b, bool) {
@@ -277,11 +289,68 @@ bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef) {
           for (int c = 0; c < 2; ++c) v[*pos++] += s * b(a, c);
       },
       false);
-  for (const int k : pattern_->diagonal) v[k] += coef;
-  f.lu.factorize(f.matrix);
-  if (f.lu.info() != Eigen::Success) return false;
+  for (const int k : pt.diagonal) v[k] += coef;
+  // LU with partial pivoting in the band (LAPACK's dgbtf2; Golub & Van Loan 2013, Sec. 4.3.5):
+  // U gets kl + ku diagonals above the main one, L kl below it
+  const int n = pt.n, kl = pt.kl, ld = pt.ld, kv = pt.kl + pt.ku;
+  f.pivot.resize(static_cast<std::size_t>(n));
+  auto at = [&](int i, int j) -> double& {
+    return v[(kv + i - j) + static_cast<std::ptrdiff_t>(j) * ld];
+  };
+  int ju = 0;  // last column that the interchanges so far reach
+  for (int j = 0; j < n; ++j) {
+    const int km = std::min(kl, n - 1 - j);
+    int p = 0;
+    double big = std::abs(at(j, j));
+    for (int q = 1; q <= km; ++q)
+      if (std::abs(at(j + q, j)) > big) {
+        big = std::abs(at(j + q, j));
+        p = q;
+      }
+    f.pivot[static_cast<std::size_t>(j)] = j + p;
+    if (!(big > 0) || !std::isfinite(big)) return false;
+    ju = std::max(ju, std::min(j + pt.ku + p, n - 1));
+    if (p != 0)
+      for (int c = j; c <= ju; ++c) std::swap(at(j, c), at(j + p, c));
+    if (km == 0) continue;
+    const double inv = 1.0 / at(j, j);
+    double* lj = &at(j + 1, j);
+    for (int q = 0; q < km; ++q) lj[q] *= inv;
+    for (int c = j + 1; c <= ju; ++c) {
+      const double u = at(j, c);
+      if (u == 0) continue;
+      double* col = &at(j + 1, c);
+      for (int q = 0; q < km; ++q) col[q] -= lj[q] * u;
+    }
+  }
   ++counts_.factorizations;
   return true;
+}
+
+void ElasticSolid::solve_tangent(const Eigen::VectorXd& r, Eigen::VectorXd& dy) const {
+  const TangentPattern& pt = *pattern_;
+  const TangentFactor& f = *tangent_.factor;
+  const int n = pt.n, kl = pt.kl, ld = pt.ld, kv = pt.kl + pt.ku;
+  // entries (i0 .. i0 + len - 1, j) of the factors, contiguous in band storage
+  auto column = [&](int i0, int j, int len) {
+    return Eigen::Map<const Eigen::VectorXd>(
+        f.band.data() + (kv + i0 - j) + static_cast<std::ptrdiff_t>(j) * ld, len);
+  };
+  solve_work_.resize(n);  // the right-hand side in the band's order, then the solution
+  for (int d = 0; d < n; ++d) solve_work_(pt.order[static_cast<std::size_t>(d)]) = r(d);
+  double* w = solve_work_.data();
+  for (int j = 0; j < n - 1; ++j) {  // L, with the interchanges in their order
+    const int km = std::min(kl, n - 1 - j), p = f.pivot[static_cast<std::size_t>(j)];
+    if (p != j) std::swap(w[j], w[p]);
+    Eigen::Map<Eigen::VectorXd>(w + j + 1, km) -= w[j] * column(j + 1, j, km);
+  }
+  for (int j = n - 1; j >= 0; --j) {  // U
+    w[j] /= column(j, j, 1)(0);
+    const int i0 = std::max(0, j - kv);
+    Eigen::Map<Eigen::VectorXd>(w + i0, j - i0) -= w[j] * column(i0, j, j - i0);
+  }
+  dy.resize(n);
+  for (int d = 0; d < n; ++d) dy(d) = w[pt.order[static_cast<std::size_t>(d)]];
 }
 
 ElasticSolid::StepEnd ElasticSolid::implicit_step(double dt, const Eigen::Matrix2Xd& a_ext) {
@@ -352,7 +421,7 @@ ElasticSolid::StepEnd ElasticSolid::implicit_step(double dt, const Eigen::Matrix
     if (!std::isfinite(norm)) return restore();
     const bool fresh = refresh;
     if (refresh && !factorize_tangent(x_, coef)) return restore();
-    dy = tangent_.factor->lu.solve(r);
+    solve_tangent(r, dy);
     const double size = dy.lpNorm<Eigen::Infinity>() / (1 - af);  // of the update of x_{n+1}
     if (!std::isfinite(size)) return restore();
     ++counts_.newton_iterations;
