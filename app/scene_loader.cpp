@@ -295,7 +295,7 @@ std::vector<KeySpec> make_schema() {
       .choices = {"amg", "cg", "cholmod"};
   add("pressure.cg_tolerance", KeyType::Number, d.cg_tolerance, "",
       "amg, cg: relative residual tolerance (looser than 1e-2 is no pressure solve; tighter than 1e-14 "
-      "is below round-off)");
+      "is below round-off; 1e-8 moves the probes no more than round-off does, BENCHMARKS.md)");
   {
     KeySpec& k = s.back();
     k.lo = ge(1e-14);

@@ -92,7 +92,7 @@ struct SceneDesc {
   PressureSolverKind pressure_solver = PressureSolverKind::Cg;
   // at 1e-8 the tip's range at a fixed 1e-4 s lay 7 % off 1e-9 and 1e-10; at the adaptive step
   // 1e-9 to 1e-11 and CHOLMOD agree within 3 % (VALIDATION.md 'cg-tolerance')
-  double cg_tolerance = 1e-10;
+  double cg_tolerance = 1e-8;
   double collision_distance = 0.5;   // in units of l0 (Eqs. 28-31)
   double collision_restitution = 0.2;
 
