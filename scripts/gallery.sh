@@ -28,7 +28,7 @@ while read -r cmp plot t; do
 done <<'EOF'
 baffle_vs_none wave 2.40
 laminar_vs_les tip 2.40
-ppe_eq8_vs_eq34 pressure 0.13
-intact_vs_breaking tip 0.47
+ppe_eq8_vs_eq34 pressure 1.00
+intact_vs_breaking tip 0.50
 EOF
 du -sh "$MEDIA"
