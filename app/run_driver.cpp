@@ -337,6 +337,7 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
                                  {"subdivided", c.subdivided},
                                  {"newton_iterations", c.newton_iterations},
                                  {"factorizations", c.factorizations},
+                                 {"tangents_reused", c.tangents_reused},
                                  {"explicit_fallbacks", c.explicit_fallbacks},
                                  {"contact_redos", c.contact_redos},
                                  {"explicit_substeps", c.explicit_substeps}});

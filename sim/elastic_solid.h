@@ -125,6 +125,7 @@ struct SolidStepCounts {
   long subdivided = 0;          // implicit advances taken as 2, 4, ... steps
   long newton_iterations = 0;   // Newton updates (all implicit steps, failed ones included)
   long factorizations = 0;      // LU factorisations of the tangent
+  long tangents_reused = 0;     // steps that took the predictor's start factorisation instead
   long explicit_fallbacks = 0;  // implicit advances that failed at the smallest step: sub-steps
   long contact_redos = 0;       // implicit advances ending past a wall face: redone in sub-steps
   long explicit_substeps = 0;   // symplectic-Euler sub-steps, for whatever reason
@@ -194,6 +195,11 @@ class ElasticSolid {
   SolidIntegrator integrator() const { return desc_.integrator; }
   void set_integrator(SolidIntegrator i) { desc_.integrator = i; }
   const SolidStepCounts& step_counts() const { return counts_; }
+  // Takes other's factorisation of the tangent at its last step's start (and gives it this one's):
+  // a step of this solid that starts where other's did (the same positions, step and pattern:
+  // compared bitwise) then uses it instead of factorising. SolidCoupling: the corrector's step
+  // starts where the predictor's copy started.
+  void take_start_tangent(ElasticSolid& other);
   long newton_iterations() const { return counts_.newton_iterations; }
   long tangent_factorizations() const { return counts_.factorizations; }
   // implicit advances whose Newton iteration did not converge even in the smallest sub-steps,
@@ -251,7 +257,9 @@ class ElasticSolid {
   template <class Sink>
   void force_jacobian_blocks(const Eigen::Matrix2Xd& x, Sink&& sink, bool with_constant = true) const;
   Eigen::Matrix<double, 4, 4> stress_tangent(const Eigen::Matrix2d& F) const;  // dP/dF
-  bool factorize_tangent(const Eigen::Matrix2Xd& x, double coef);  // false: singular
+  // the tangent at positions x (all particles) with coefficient coef (see solid_implicit.cpp);
+  // start: the step's first, kept (or taken as kept) for take_start_tangent; false: singular
+  bool factorize_tangent(const Eigen::Matrix2Xd& x, double coef, bool start);
   void solve_tangent(const Eigen::VectorXd& r, Eigen::VectorXd& dy) const;  // J dy = r
   void build_bonds();
   void update_correction();  // L_i, weak flags, gradient weights G_ij

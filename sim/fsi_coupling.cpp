@@ -199,6 +199,7 @@ void SolidCoupling::correct(double dt, const Eigen::Matrix2Xd& grad_p, ParticleS
     a_p_.col(k) = -inv_rho * load_scale_[sk] * grad_p.col(owner_[sk]);
   }
   work_ = a_ext_ + a_p_;
+  solid_.take_start_tangent(pred_);  // the predictor's step started where this one starts
   solid_.advance(dt, work_);
   for (std::size_t m = 0; m < markers_.size(); ++m) {
     const int i = markers_[m];

@@ -22,7 +22,10 @@
 // baffle at l0 = 4 mm, 456 unknowns; 7x faster there than Eigen::SparseLU). Refactorised at the
 // start of each step and again when an update is not below refresh_ratio times the one before
 // (quadratic convergence when refreshed each update; 6.5 updates and 1.9 factorisations per step
-// to 1e-8 spacing in scenes/baffle_les.json over its first second).
+// to 1e-8 spacing in scenes/baffle_les.json over its first second). The FSI corrector's step
+// starts where the predictor's copy started (the same state and step, and with a carried a0 the
+// start does not depend on the load), so it takes that first factorisation instead of repeating
+// it (take_start_tangent; positions, coefficient and pattern compared bitwise).
 // Start: y from a1 = a0 when a0 was carried from an implicit step; otherwise (a0 from the equation
 // of motion, e.g. after explicit sub-steps) from a1 = b - c v0: there a0 holds the stiff modes'
 // accelerations of nm-amplitude ringing (1e8 m/s^2 on the baffle), and h^2 a0 / 2 would start
@@ -56,12 +59,22 @@ struct ElasticSolid::TangentPattern {
 };
 
 struct ElasticSolid::TangentFactor {
-  std::vector<double> band;  // LU of J in place (TangentPattern's layout)
-  std::vector<int> pivot;    // row interchanged with row j at elimination step j
+  struct Lu {
+    std::vector<double> band;  // LU of J in place (TangentPattern's layout)
+    std::vector<int> pivot;    // row interchanged with row j at elimination step j
+  };
+  Lu start, later;  // the factorisation at the step's start, and a refreshed one
+  const Lu* active = nullptr;
+  // where start was factorised: positions, coefficient and pattern (to serve another solid whose
+  // step starts there, bitwise the same)
+  Eigen::Matrix2Xd start_x;
+  double start_coef = 0;
+  std::shared_ptr<const TangentPattern> start_pattern;
 };
 
-// The factor is workspace: refactorised at the start of every step, so a copy need not carry it
-// (assignment keeps the target's own allocation).
+// The factor is workspace: factorised at the start of every step (or taken from a solid whose
+// step started at the same point), so a copy need not carry it (assignment keeps the target's own
+// allocation).
 ElasticSolid::TangentWork::TangentWork() : factor(std::make_unique<TangentFactor>()) {}
 ElasticSolid::TangentWork::~TangentWork() = default;
 ElasticSolid::TangentWork::TangentWork(const TangentWork&) : TangentWork() {}
@@ -223,7 +236,14 @@ Eigen::SparseMatrix<double> ElasticSolid::force_jacobian() const {
   return J;
 }
 
-bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef) {
+bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef, bool start) {
+  TangentFactor& tf = *tangent_.factor;
+  if (start && tf.start_pattern && tf.start_pattern == pattern_ && tf.start_coef == coef &&
+      tf.start_x == x) {
+    tf.active = &tf.start;
+    ++counts_.tangents_reused;
+    return true;
+  }
   const double s = -1.0 / mass_;
   if (!pattern_) {
     auto pattern = std::make_shared<TangentPattern>();
@@ -277,7 +297,8 @@ bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef) {
     pattern_ = std::move(pattern);
   }
   const TangentPattern& pt = *pattern_;
-  TangentFactor& f = *tangent_.factor;
+  TangentFactor::Lu& f = start ? tf.start : tf.later;
+  if (start) tf.start_pattern.reset();
   // J = coef I - df/dx / m
   f.band = pt.constant;
   double* v = f.band.data();
@@ -324,12 +345,22 @@ bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef) {
     }
   }
   ++counts_.factorizations;
+  tf.active = &f;
+  if (start) {
+    tf.start_x = x;
+    tf.start_coef = coef;
+    tf.start_pattern = pattern_;
+  }
   return true;
+}
+
+void ElasticSolid::take_start_tangent(ElasticSolid& other) {
+  std::swap(tangent_.factor, other.tangent_.factor);
 }
 
 void ElasticSolid::solve_tangent(const Eigen::VectorXd& r, Eigen::VectorXd& dy) const {
   const TangentPattern& pt = *pattern_;
-  const TangentFactor& f = *tangent_.factor;
+  const TangentFactor::Lu& f = *tangent_.factor->active;
   const int n = pt.n, kl = pt.kl, ld = pt.ld, kv = pt.kl + pt.ku;
   // entries (i0 .. i0 + len - 1, j) of the factors, contiguous in band storage
   auto column = [&](int i0, int j, int len) {
@@ -420,7 +451,7 @@ ElasticSolid::StepEnd ElasticSolid::implicit_step(double dt, const Eigen::Matrix
   for (int it = 0; it < opt_.max_iterations && !converged; ++it) {
     if (!std::isfinite(norm)) return restore();
     const bool fresh = refresh;
-    if (refresh && !factorize_tangent(x_, coef)) return restore();
+    if (refresh && !factorize_tangent(x_, coef, it == 0)) return restore();
     solve_tangent(r, dy);
     const double size = dy.lpNorm<Eigen::Infinity>() / (1 - af);  // of the update of x_{n+1}
     if (!std::isfinite(size)) return restore();
