@@ -106,9 +106,9 @@ struct SolidOptions {
   double contact_damping_ratio = 1.0;
   // Implicit step (solid_implicit.cpp): Newton ends when its update moves no particle by more
   // than newton_tol * spacing; the factorised tangent is refreshed at the current iterate when an
-  // update is larger than refresh_ratio times the one before; a step whose iteration fails
-  // (max_iterations without convergence, no decrease of the residual) is redone as 2, 4, ...
-  // implicit steps, at most 2^max_subdivisions, and then in explicit sub-steps.
+  // update made with an older one is larger than refresh_ratio times the one before; a step whose
+  // iteration fails (max_iterations without convergence, no decrease of the residual) is redone
+  // as 2, 4, ... implicit steps, at most 2^max_subdivisions, and then in explicit sub-steps.
   // generalized-alpha (Chung & Hulbert 1993): spectral radius at dt -> infinity, 1 = trapezoidal
   // rule (no numerical damping), < 1 damps the modes the step does not resolve
   double rho_inf = 0.8;

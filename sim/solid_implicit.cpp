@@ -20,9 +20,10 @@
 // matrix (LAPACK's dgbtf2; Golub & Van Loan 2013, Sec. 4.3): the unknowns in lattice order along
 // the solid's long side, so the band is the stencil's reach across the short side (33 for the
 // baffle at l0 = 4 mm, 456 unknowns; 7x faster there than Eigen::SparseLU). Refactorised at the
-// start of each step and again when an update is not below refresh_ratio times the one before
-// (quadratic convergence when refreshed each update; 6.5 updates and 1.9 factorisations per step
-// to 1e-8 spacing in scenes/baffle_les.json over its first second). The FSI corrector's step
+// start of each step and again when an update made with a reused tangent is not below
+// refresh_ratio times the one before (quadratic convergence when refreshed each update; 6.6
+// updates and 1.7 factorisations per step to 1e-8 spacing in scenes/baffle_les.json over its
+// first second). The FSI corrector's step
 // starts where the predictor's copy started (the same state and step, and with a carried a0 the
 // start does not depend on the load), so it takes that first factorisation instead of repeating
 // it (take_start_tangent; positions, coefficient and pattern compared bitwise).
@@ -494,7 +495,8 @@ ElasticSolid::StepEnd ElasticSolid::implicit_step(double dt, const Eigen::Matrix
     }
     r.swap(rt);
     norm = trial;
-    refresh = lambda < 1 || size > opt_.refresh_ratio * last;
+    // a fresh tangent's update says nothing about its contraction yet: the next update tells
+    refresh = lambda < 1 || (!fresh && size > opt_.refresh_ratio * last);
     last = size;
   }
   if (!converged) return restore();
