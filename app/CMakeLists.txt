@@ -1,6 +1,20 @@
-file(GLOB SLOSH_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM SLOSH_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-add_library(slosh_app_lib STATIC ${SLOSH_APP_SOURCES})
+add_library(slosh_app_lib STATIC
+  batch.cpp
+  batch_cli.cpp
+  build_info.cpp
+  checkpoint.cpp
+  compare_command.cpp
+  html_page.cpp
+  preview.cpp
+  process_pool.cpp
+  render_command.cpp
+  run_driver.cpp
+  run_info.cpp
+  scene_loader.cpp
+  scene_study.cpp
+  summary.cpp
+  sweep_command.cpp
+  thread_policy.cpp)
 target_include_directories(slosh_app_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(slosh_app_lib PUBLIC slosh::sim nlohmann_json::nlohmann_json CLI11::CLI11
                       PRIVATE slosh_warnings)

@@ -260,8 +260,10 @@ std::string paths_section(Bench& b, const std::string& command) {
   std::string rows;
   for (double l0 : b.options().l0_mm) {
     const double window = paths_window(l0) * b.options().scale;
-    const std::vector<std::string> base = {"resolution.l0=" + Bench::fmt(l0 / 1000, 4),
-                                           "time.end=" + Bench::fmt(window, 4)};
+    // the step limit with the spacing, as the validation studies take it (1 ms at 2 mm blows up)
+    std::vector<std::string> base = {"resolution.l0=" + Bench::fmt(l0 / 1000, 4),
+                                     "time.end=" + Bench::fmt(window, 4)};
+    if (l0 < 4) base.push_back("time.dt_max=" + Bench::fmt(1e-3 * l0 / 4, 6));
     for (int threads : {1, 2}) {
       std::vector<std::string> today = base;
       today.insert(today.end(), kTodayPaths.begin(), kTodayPaths.end());
@@ -294,7 +296,8 @@ std::string paths_section(Bench& b, const std::string& command) {
          "\"today\" adds `--set " + kTodayPaths[0] + " --set " + kTodayPaths[1] +
          "` (explicit solid sub-steps, ICCG), \"default\" runs the scene as it is (implicit solid, "
          "ICCG), \"default + AMG\" adds `--set " + kAmg + "`; the rows of a spacing one after the other on the same "
-         "binary. Particles: fluid + wall + dummy (the "
+         "binary; below 4 mm time.dt_max scales with l0 (0.5 ms at 2 mm). Particles: fluid + wall + "
+         "dummy (the "
          "PPE's and the lists' particles). ms per step by stage (run.json timing.stages_s), the "
          "step's total from the process's wall time; peak memory from the operating system; "
          "tip half range and the largest wave_right over the window, and the default's "
@@ -441,8 +444,9 @@ std::string demo_section(Bench& b, const std::string& command) {
   if (b.options().scale != 1) sets.push_back("time.end=" + Bench::fmt(6 * b.options().scale, 3));
   const Result demo = b.run("demo", "scenes/baffle_les.json", sets, 0, true);
   return context("Written by bench/speed_bench.cpp:", command) +
-         "The demo of `bash scripts/demo.sh` once built: `slosh run scenes/baffle_les.json` (6 s "
-         "at l0 = 4 mm, frames and video), default threads.\n\n"
+         "The demo of `bash scripts/demo.sh` once built: `slosh run scenes/baffle_les.json` (" +
+         Bench::fmt(6 * b.options().scale, 1) + " s of its 6 s" +
+         " at l0 = 4 mm, frames and video), default threads.\n\n"
          "| simulated s | steps | wall s (whole process) | wall s per simulated s | peak MB |\n"
          "|---|---|---|---|---|\n| " +
          Bench::fmt(demo.simulated_s, 2) + " | " + std::to_string(demo.steps) + " | " +

@@ -5,7 +5,7 @@ set -euo pipefail
 
 cd "$(dirname "$0")/.."
 BUILD="${BUILD_DIR:-build}"   # build directory (override with BUILD_DIR=...)
-# and the browser of the index.html test (tests/app/html_page_test.cpp skips without it)
+# and the browser of the index.html test (tests/app/test_html_page.cpp skips without it)
 bash scripts/install-deps.sh chromium
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DSLOSH_WERROR=ON
 cmake --build "$BUILD" -j2
