@@ -19,6 +19,7 @@ namespace {
 
 struct PanelData {
   std::vector<std::pair<double, std::string>> series;  // (time, .vtp path)
+  std::vector<double> times;  // the snapshots' times, s
   ProbeTable probes;
   bool have_probes = false;
   std::unique_ptr<FrameRenderer> renderer;
@@ -39,6 +40,13 @@ void blit(Image& dst, const Image& src, int x0, int y0) {
 void grid_shape(int n, int& columns, int& rows) {
   columns = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)))));
   rows = std::max(1, (n + columns - 1) / columns);
+}
+
+int pick_snapshot(const std::vector<double>& times, double t, double half) {
+  int pick = 0;
+  for (std::size_t j = 0; j < times.size(); ++j)
+    if (times[j] <= t + half + 1e-9) pick = static_cast<int>(j);
+  return pick;
 }
 
 GridVideoResult render_grid_video(const std::vector<GridPanel>& panels, const RenderSettings& settings,
@@ -97,12 +105,16 @@ GridVideoResult render_grid_video(const std::vector<GridPanel>& panels, const Re
     grid.width = result.width;
     grid.height = result.height;
     grid.rgba.assign(static_cast<std::size_t>(grid.width) * grid.height * 4, 255);
-    for (std::size_t k = 0; k < clock.size(); ++k) {
+      // half the frame interval of the clock: a snapshot that much late still counts for the frame
+    const double half = clock.size() > 1 ? 0.5 * (clock[1] - clock[0]) : 0.0;
+    for (PanelData& p : data) {
+      p.times.clear();
+      for (const auto& entry : p.series) p.times.push_back(entry.first);
+    }
+  for (std::size_t k = 0; k < clock.size(); ++k) {
       for (std::size_t i = 0; i < panels.size(); ++i) {
         PanelData& p = data[i];
-        int pick = 0;  // the latest snapshot at or before the frame's time
-        for (std::size_t j = 0; j < p.series.size(); ++j)
-          if (p.series[j].first <= clock[k] + 1e-9) pick = static_cast<int>(j);
+        const int pick = pick_snapshot(p.times, clock[k], half);
         // a panel whose snapshot is the one already drawn (a run that ended) keeps its pixels
         if (pick == p.shown) continue;
         const Snapshot snap = read_vtp(p.series[static_cast<std::size_t>(pick)].second);

@@ -1,6 +1,6 @@
 // The comparison video of several runs: one panel per run directory, drawn from its snapshots,
-// laid out in a grid, on one clock (each panel shows its latest snapshot at or before the frame's
-// time) and with one colour scale (the settings are shared; only each panel's title differs).
+// laid out in a grid, on one clock (each panel shows its latest snapshot up to half a frame
+// interval past the frame's time) and with one colour scale (the settings are shared; only each panel's title differs).
 #pragma once
 
 #include <string>
@@ -26,6 +26,12 @@ struct GridVideoResult {
   std::string message;  // the error
   int frames = 0, width = 0, height = 0, columns = 0, rows = 0;
 };
+
+// The snapshot a panel shows at a frame's time t: the latest with time <= t + half, half being
+// half the clock's frame interval. Runs on an adaptive step write their snapshots at the first step
+// past each output time, microseconds apart from run to run; without the half interval a panel
+// whose snapshot came a little late would fall back a whole frame. 0 when none qualifies.
+int pick_snapshot(const std::vector<double>& times, double t, double half);
 
 // Columns and rows of the grid for n panels: as square as fits, wider than tall.
 void grid_shape(int n, int& columns, int& rows);

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "probe_table.h"
+#include "grid_video.h"
 #include "run_renderer.h"
 #include "gif_info.h"
 #include "tiny_run.h"
@@ -57,6 +58,19 @@ RenderSettings tiny_settings(int w, int h) {
   s.tank_height = 0.06;
   s.scene_name = "tiny test";
   return s;
+}
+
+// adaptive steps put each run's snapshots microseconds past the output times, by different
+// amounts: a panel must not fall back a frame for being a little later than the clock's run
+TEST(GridVideo, PanelTakesASnapshotALittleLaterThanTheClock) {
+  const std::vector<double> late = {0.0, 1 / 30.0 + 3e-4, 2 / 30.0 + 3e-4};
+  const double half = 0.5 / 30;
+  EXPECT_EQ(pick_snapshot(late, 1 / 30.0 + 1e-5, half), 1);
+  EXPECT_EQ(pick_snapshot(late, 2 / 30.0 + 1e-5, half), 2);
+  EXPECT_EQ(pick_snapshot(late, 0.0, half), 0);
+  // a run that ended keeps its last snapshot; one that starts late shows its first
+  EXPECT_EQ(pick_snapshot(late, 5 / 30.0, half), 2);
+  EXPECT_EQ(pick_snapshot({0.5}, 0.0, half), 0);
 }
 
 TEST(RunRender, StrangeDirectoryNameRendersFramesPlotsAndVideo) {
