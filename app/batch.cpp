@@ -50,8 +50,8 @@ void collect_differences(const std::vector<const json*>& docs, const std::string
   bool all_objects = true, all_equal_lists = true;
   for (const json* d : docs) {
     all_objects = all_objects && d && d->is_object();
-    all_equal_lists = all_equal_lists && d && d->is_array() && first->is_array() &&
-                      d->size() == first->size();
+    all_equal_lists =
+        all_equal_lists && d && d->is_array() && first->is_array() && d->size() == first->size();
   }
   if (all_objects) {
     std::set<std::string> keys;
@@ -105,8 +105,9 @@ std::string markdown(const std::vector<BatchRun>& runs, const BatchOptions& opti
     for (const std::string& k : keys) md += " `" + k + "`";
     md += ".\n\n";
   }
-  md += "| run | differs by | status | tip half range (mm) | largest right-wall wave (mm) | "
-        "wall-pressure peak (Pa) | tip_dx spectral peak (Hz) | broken bonds | wall time (s) |\n";
+  md +=
+      "| run | differs by | status | tip half range (mm) | largest right-wall wave (mm) | "
+      "wall-pressure peak (Pa) | tip_dx spectral peak (Hz) | broken bonds | wall time (s) |\n";
   md += "|---|---|---|---|---|---|---|---|---|\n";
   for (const BatchRun& r : runs) {
     const RunSummary& s = r.summary;
@@ -117,10 +118,11 @@ std::string markdown(const std::vector<BatchRun>& runs, const BatchOptions& opti
           (s.broken_bonds ? std::to_string(*s.broken_bonds) : std::string("-")) + " | " +
           fixed(s.wall_s, 1, 1) + " |\n";
   }
-  md += "\nTip half range: half the peak-to-peak range of tip_dx over the run. Largest right-wall "
-        "wave: the largest wave_right. Wall-pressure peak: the largest p_right. Spectral peak: "
-        "of tip_dx, in [max(0.2, 2/T), 8] Hz for a record of T s (none under 0.25 s). Broken "
-        "bonds: at the end. Wall time: the simulation's, from run.json.\n";
+  md +=
+      "\nTip half range: half the peak-to-peak range of tip_dx over the run. Largest right-wall "
+      "wave: the largest wave_right. Wall-pressure peak: the largest p_right. Spectral peak: "
+      "of tip_dx, in [max(0.2, 2/T), 8] Hz for a record of T s (none under 0.25 s). Broken "
+      "bonds: at the end. Wall time: the simulation's, from run.json.\n";
   return md;
 }
 
@@ -174,7 +176,8 @@ json value_at(const json& doc, const std::string& dotted) {
   std::size_t pos = 0;
   while (pos <= dotted.size()) {
     const std::size_t dot = dotted.find('.', pos);
-    const std::string part = dotted.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+    const std::string part =
+        dotted.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
     if (at->is_object() && at->contains(part)) {
       at = &(*at)[part];
     } else if (at->is_array() && !part.empty() &&
@@ -204,17 +207,20 @@ int execute_batch(std::vector<BatchRun>& runs, const BatchOptions& options, std:
                           fs::is_regular_file(dir / "video.mp4");
     if (r.reused && (rendered || !options.render)) {
       r.exit_status = 0;
-      log << "slosh " << options.kind << ": " << r.name << ": reusing the finished run in " << dir.string() << '\n';
+      log << "slosh " << options.kind << ": " << r.name << ": reusing the finished run in "
+          << dir.string() << '\n';
       continue;
     }
     fs::create_directories(dir);
     ChildJob job;
     if (r.reused) {  // finished, but without the frames and video asked for
       job.argv = {self_executable(), "render", dir.string()};
-      log << "slosh " << options.kind << ": " << r.name << ": rendering the finished run in " << dir.string() << '\n';
+      log << "slosh " << options.kind << ": " << r.name << ": rendering the finished run in "
+          << dir.string() << '\n';
     } else {
       job.argv = run_command(r, options);
-      log << "slosh " << options.kind << ": " << r.name << ": running into " << dir.string() << '\n';
+      log << "slosh " << options.kind << ": " << r.name << ": running into " << dir.string()
+          << '\n';
     }
     job.log_path = (dir / "run.log").string();
     jobs.push_back(job);
@@ -226,12 +232,14 @@ int execute_batch(std::vector<BatchRun>& runs, const BatchOptions& options, std:
     BatchRun& r = runs[which[j]];
     r.exit_status = status;
     log << "slosh " << options.kind << ": " << r.name << ": "
-        << (status == 0 ? "done" : "FAILED with status " + std::to_string(status)) << " (log: "
-        << jobs[j].log_path << ")\n";
+        << (status == 0 ? "done" : "FAILED with status " + std::to_string(status))
+        << " (log: " << jobs[j].log_path << ")\n";
     log.flush();
     // a scene the solver rejected is bad input, as for `slosh run`; any other failure is 3
-    if (status == kExitBadInput) rc = kExitBadInput;
-    else if (status != 0 && rc == 0) rc = kExitSimulationFailed;
+    if (status == kExitBadInput)
+      rc = kExitBadInput;
+    else if (status != 0 && rc == 0)
+      rc = kExitSimulationFailed;
   });
   return rc;
 }
@@ -281,8 +289,8 @@ int gather_batch(std::vector<BatchRun>& runs, const BatchOptions& options, std::
     std::vector<render::LabeledProbes> labeled;
     for (std::size_t i = 0; i < runs.size(); ++i)
       labeled.push_back({runs[i].label, have_probes[i] ? &probes[i] : nullptr});
-    for (const std::string& f : render::write_overlay_plots(labeled, (out / "plots").string(),
-                                                            "slosh " + options.kind))
+    for (const std::string& f :
+         render::write_overlay_plots(labeled, (out / "plots").string(), "slosh " + options.kind))
       plots.push_back(fs::relative(f, out).string());
     if (options.extra_plots)
       for (const std::string& f : options.extra_plots(runs)) plots.push_back(f);
@@ -297,7 +305,8 @@ int gather_batch(std::vector<BatchRun>& runs, const BatchOptions& options, std::
     bool first = true;
     for (const BatchRun& r : runs) {
       const json run = read_json(out / r.name / "run.json");
-      if (!run.is_object() || !fs::is_regular_file(out / r.name / "snapshots" / "particles.pvd")) continue;
+      if (!run.is_object() || !fs::is_regular_file(out / r.name / "snapshots" / "particles.pvd"))
+        continue;
       render::RenderSettings s;
       try {
         s = render_settings_from_run_json(run);
@@ -329,13 +338,14 @@ int gather_batch(std::vector<BatchRun>& runs, const BatchOptions& options, std::
       vo.panel_height = vo.panel_width * 9 / 16 / 2 * 2;
       log << "slosh " << options.kind << ": drawing the video of " << panels.size() << " runs\n";
       log.flush();
-      const render::GridVideoResult g = render::render_grid_video(panels, settings, out.string(), vo);
+      const render::GridVideoResult g =
+          render::render_grid_video(panels, settings, out.string(), vo);
       if (g.code != 0) {
         log << "slosh " << options.kind << ": video: " << g.message << '\n';
         rc = rc ? rc : g.code;
       } else {
-        video = {{"file", "video.mp4"}, {"frames", g.frames}, {"width", g.width},
-                 {"height", g.height}, {"columns", g.columns}, {"rows", g.rows}};
+        video = {{"file", "video.mp4"}, {"frames", g.frames},   {"width", g.width},
+                 {"height", g.height},  {"columns", g.columns}, {"rows", g.rows}};
       }
     }
   }
@@ -362,8 +372,9 @@ int gather_batch(std::vector<BatchRun>& runs, const BatchOptions& options, std::
                                {"summary", to_json(r.summary)}});
   summary["outputs"] = {{"video", video}, {"plots", plots}, {"table", options.kind + ".md"}};
   summary["units"] = {{"tip_half_range", "m"}, {"wave_right_max", "m"}, {"p_right_peak", "Pa"},
-                      {"tip_peak_hz", "Hz"}, {"broken_bonds", "1"}, {"wall_s", "s"}};
-  for (auto it = options.extra.begin(); it != options.extra.end(); ++it) summary[it.key()] = it.value();
+                      {"tip_peak_hz", "Hz"},   {"broken_bonds", "1"},   {"wall_s", "s"}};
+  for (auto it = options.extra.begin(); it != options.extra.end(); ++it)
+    summary[it.key()] = it.value();
   try {
     write_text(out / (options.kind + ".json"), summary.dump(2) + "\n");
     write_text(out / (options.kind + ".md"), markdown(runs, options, keys));

@@ -7,10 +7,9 @@
 #include <functional>
 #include <iosfwd>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "scene_loader.h"
 #include "summary.h"
@@ -32,12 +31,12 @@ struct BatchRun {
 };
 
 struct BatchOptions {
-  std::string out_dir;       // absolute
-  int jobs = 1;              // runs at once; above 1 each gets --threads 1
-  bool render = true;        // false: the runs get --no-render (the grid video is still made)
-  bool video = true;         // false: no grid video
-  std::string kind;          // "compare" | "sweep": names the summary files
-  std::vector<std::string> command_line;  // recorded in the summary
+  std::string out_dir;  // absolute
+  int jobs = 1;         // runs at once; above 1 each gets --threads 1
+  bool render = true;   // false: the runs get --no-render (the grid video is still made)
+  bool video = true;    // false: no grid video
+  std::string kind;     // "compare" | "sweep": names the summary files
+  std::vector<std::string> command_line;            // recorded in the summary
   nlohmann::json extra = nlohmann::json::object();  // more keys for the summary JSON (sweep: vary)
   // more plots drawn from the gathered runs (sweep: each figure against the swept key); returns
   // the files written, relative to out_dir

@@ -2,10 +2,9 @@
 // the slosh CLI by main.cpp.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 namespace slosh::app {
 

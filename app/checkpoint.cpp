@@ -79,8 +79,8 @@ std::string checkpoint_bytes(const std::string& identity, const Simulation& sim,
   return file.str() + body;
 }
 
-void write_checkpoint(const std::string& path, const std::string& identity,
-                      const Simulation& sim, const std::function<void(StateWriter&)>& extra) {
+void write_checkpoint(const std::string& path, const std::string& identity, const Simulation& sim,
+                      const std::function<void(StateWriter&)>& extra) {
   const std::string bytes = checkpoint_bytes(identity, sim, extra);
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -116,8 +116,9 @@ void restore_checkpoint(const std::string& bytes, const std::string& what,
   std::string magic;
   r(magic);
   if (magic == kOldMagic)
-    r.fail("a checkpoint of an earlier slosh (format 1, without a checksum), which this one "
-           "does not resume: remove it to start afresh");
+    r.fail(
+        "a checkpoint of an earlier slosh (format 1, without a checksum), which this one "
+        "does not resume: remove it to start afresh");
   if (magic != kMagic) r.fail("not a slosh checkpoint (or of another format)");
   std::string build;
   std::uint64_t size = 0, sum = 0;
@@ -127,8 +128,10 @@ void restore_checkpoint(const std::string& bytes, const std::string& what,
            ": resume with the build that wrote it, or remove it to start afresh");
   const auto head = static_cast<std::uint64_t>(file.tellg());
   if (head + size != bytes.size())
-    r.fail("holds " + std::to_string(bytes.size() - head) + " bytes of state where its header "
-           "says " + std::to_string(size) + " (a truncated or damaged checkpoint)");
+    r.fail("holds " + std::to_string(bytes.size() - head) +
+           " bytes of state where its header "
+           "says " +
+           std::to_string(size) + " (a truncated or damaged checkpoint)");
   const std::string body = bytes.substr(head);
   if (checkpoint_checksum(body) != sum)
     r.fail("checksum mismatch: the file is damaged (remove it to start afresh)");

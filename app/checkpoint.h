@@ -30,8 +30,8 @@ std::string checkpoint_bytes(const std::string& identity, const Simulation& sim,
 
 // Writes path atomically (path.tmp, fsync, rename, fsync of the directory: a run killed or a disk
 // filled while writing keeps the previous checkpoint). Throws std::runtime_error naming the file.
-void write_checkpoint(const std::string& path, const std::string& identity,
-                      const Simulation& sim, const std::function<void(StateWriter&)>& extra);
+void write_checkpoint(const std::string& path, const std::string& identity, const Simulation& sim,
+                      const std::function<void(StateWriter&)>& extra);
 
 // false if there is no file at path; else restores sim (built from the same scene) and the
 // caller's data (extra reads what extra wrote). Throws std::runtime_error naming the file when it

@@ -34,7 +34,8 @@ int compare_command(const CompareArgs& args, const std::vector<std::string>& com
     runs.push_back(std::move(r));
   }
   BatchOptions options;
-  options.out_dir = fs::absolute(args.out_dir.empty() ? "out/compare" : args.out_dir).lexically_normal().string();
+  options.out_dir =
+      fs::absolute(args.out_dir.empty() ? "out/compare" : args.out_dir).lexically_normal().string();
   options.jobs = args.jobs;
   options.render = !args.no_render;
   options.video = !args.no_video;

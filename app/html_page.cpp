@@ -25,10 +25,11 @@ const char* kStyle =
 // reload_s > 0: the page reloads itself every reload_s seconds (a run that is still going)
 std::string head(const std::string& title, int reload_s = 0) {
   const std::string reload =
-      reload_s > 0 ? "<meta http-equiv=\"refresh\" content=\"" + std::to_string(reload_s) + "\">\n" : "";
-  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n" + reload + "<title>" +
-         html_escape(title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n<h1>" +
-         html_escape(title) + "</h1>\n";
+      reload_s > 0 ? "<meta http-equiv=\"refresh\" content=\"" + std::to_string(reload_s) + "\">\n"
+                   : "";
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n" + reload +
+         "<title>" + html_escape(title) + "</title>\n<style>" + kStyle +
+         "</style>\n</head>\n<body>\n<h1>" + html_escape(title) + "</h1>\n";
 }
 
 std::string value_text(const json& v) {
@@ -36,7 +37,8 @@ std::string value_text(const json& v) {
 }
 
 // the leaves of a JSON document as dotted keys (lists of numbers stay one value)
-void flatten(const json& v, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out) {
+void flatten(const json& v, const std::string& prefix,
+             std::vector<std::pair<std::string, std::string>>& out) {
   bool structured_list = v.is_array() && !v.empty();
   if (v.is_array())
     for (const json& item : v) structured_list = structured_list && item.is_object();
@@ -57,7 +59,9 @@ std::string number(const json& v, double scale, int decimals) {
   return buf;
 }
 
-int decimals_of(const std::string& unit) { return unit == "Pa" || unit == "s" ? 1 : unit == "Hz" ? 3 : 2; }
+int decimals_of(const std::string& unit) {
+  return unit == "Pa" || unit == "s" ? 1 : unit == "Hz" ? 3 : 2;
+}
 
 std::string summary_rows_header() {
   std::string h;
@@ -69,10 +73,14 @@ std::string summary_rows_header() {
 std::string summary_cells(const json& s) {
   std::string row;
   for (const SummaryFigure& f : summary_figures())
-    row += "<td>" + number(s.is_object() && s.contains(f.key) ? s[f.key] : json(), f.scale, decimals_of(f.unit)) + "</td>";
-  row += "<td>" + (s.is_object() && s.contains("broken_bonds") && s["broken_bonds"].is_number()
-                       ? s["broken_bonds"].dump()
-                       : std::string("&ndash;")) +
+    row += "<td>" +
+           number(s.is_object() && s.contains(f.key) ? s[f.key] : json(), f.scale,
+                  decimals_of(f.unit)) +
+           "</td>";
+  row += "<td>" +
+         (s.is_object() && s.contains("broken_bonds") && s["broken_bonds"].is_number()
+              ? s["broken_bonds"].dump()
+              : std::string("&ndash;")) +
          "</td>";
   return row;
 }
@@ -95,8 +103,9 @@ std::string media(const fs::path& dir, bool live = false, long version = 0) {
   std::sort(plots.begin(), plots.end());
   if (!plots.empty()) out += "<h2>Plots</h2>\n";
   for (const std::string& p : plots)
-    out += "<img src=\"plots/" + html_escape(p) + (live ? "?v=" + std::to_string(version) : std::string()) +
-           "\" alt=\"" + html_escape(p) + "\">\n";
+    out += "<img src=\"plots/" + html_escape(p) +
+           (live ? "?v=" + std::to_string(version) : std::string()) + "\" alt=\"" + html_escape(p) +
+           "\">\n";
   return out;
 }
 
@@ -104,7 +113,8 @@ std::string links(const fs::path& dir, const std::vector<std::string>& files) {
   std::string out = "<h2>Raw files</h2>\n<ul>\n";
   std::error_code ec;
   for (const std::string& f : files)
-    if (fs::exists(dir / f, ec)) out += "<li><a href=\"" + html_escape(f) + "\">" + html_escape(f) + "</a></li>\n";
+    if (fs::exists(dir / f, ec))
+      out += "<li><a href=\"" + html_escape(f) + "\">" + html_escape(f) + "</a></li>\n";
   return out + "</ul>\n";
 }
 
@@ -126,11 +136,20 @@ std::string html_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -148,22 +167,25 @@ bool write_run_page(const std::string& run_dir) {
     const json outputs = run.value("outputs", json::object());
     const bool live = status == "running" || (status == "ok" && outputs.is_object() &&
                                               outputs.value("render", std::string()) == "pending");
-    std::string html = head("slosh run: " + scene.value("name", std::string("scene")), live ? kReloadSeconds : 0);
+    std::string html =
+        head("slosh run: " + scene.value("name", std::string("scene")), live ? kReloadSeconds : 0);
     if (scene.contains("description") && scene["description"].is_string())
       html += "<p>" + html_escape(scene["description"].get<std::string>()) + "</p>\n";
     html += "<p>Status: <b>" + html_escape(run.value("status", std::string("?"))) + "</b>";
     if (run.contains("error") && run["error"].is_string())
       html += " &mdash; " + html_escape(run["error"].get<std::string>());
     if (run.contains("timing"))
-      html += ". " + number(run.value("timing", json::object()).value("simulated_s", json()), 1, 3) + " s simulated in " +
-              number(run["timing"].value("wall_s", json()), 1, 1) + " s of wall time, " +
-              html_escape(run["timing"].value("steps", json()).dump()) + " steps";
+      html +=
+          ". " + number(run.value("timing", json::object()).value("simulated_s", json()), 1, 3) +
+          " s simulated in " + number(run["timing"].value("wall_s", json()), 1, 1) +
+          " s of wall time, " + html_escape(run["timing"].value("steps", json()).dump()) + " steps";
     html += ".</p>\n";
     if (live) {
       html += "<p><i>The run is still going";
       if (status == "running" && scene.contains("time") && scene["time"].is_object())
-        html += " (t = " + number(run.value("timing", json::object()).value("simulated_s", json()), 1, 3) + " of " +
-                number(scene["time"].value("end", json()), 1, 3) + " s)";
+        html += " (t = " +
+                number(run.value("timing", json::object()).value("simulated_s", json()), 1, 3) +
+                " of " + number(scene["time"].value("end", json()), 1, 3) + " s)";
       if (status == "ok") html += " (drawing the frames and the video)";
       html += ": this page reloads itself every " + std::to_string(kReloadSeconds) +
               " s until it has ended.</i></p>\n";
@@ -172,19 +194,24 @@ bool write_run_page(const std::string& run_dir) {
     html += media(dir, live, timing.is_object() ? timing.value("steps", 0L) : 0L);
     html += "<h2>Summary figures</h2>\n<table><tr>" + summary_rows_header() + "</tr>\n<tr>" +
             summary_cells(run.value("summary", json())) + "</tr></table>\n";
-    html += "<h2>Scene parameters</h2>\n<p>The resolved scene (defaults filled, <code>extends</code> "
-            "and <code>--set</code> applied; keys in scenes/README.md).</p>\n<table><tr><th>key</th><th>value</th></tr>\n";
+    html +=
+        "<h2>Scene parameters</h2>\n<p>The resolved scene (defaults filled, <code>extends</code> "
+        "and <code>--set</code> applied; keys in "
+        "scenes/README.md).</p>\n<table><tr><th>key</th><th>value</th></tr>\n";
     std::vector<std::pair<std::string, std::string>> rows;
     flatten(scene, "", rows);
     for (const auto& [k, v] : rows)
-      html += "<tr><td><code>" + html_escape(k) + "</code></td><td>" + html_escape(v) + "</td></tr>\n";
+      html +=
+          "<tr><td><code>" + html_escape(k) + "</code></td><td>" + html_escape(v) + "</td></tr>\n";
     html += "</table>\n";
     if (run.contains("build"))
-      html += "<p>Built from commit <code>" + html_escape(run["build"].value("commit", std::string("?"))) +
-              "</code> (" + html_escape(run["build"].value("compiler", std::string("?"))) + ", " +
+      html += "<p>Built from commit <code>" +
+              html_escape(run["build"].value("commit", std::string("?"))) + "</code> (" +
+              html_escape(run["build"].value("compiler", std::string("?"))) + ", " +
               html_escape(run["build"].value("build_type", std::string("?"))) + ").</p>\n";
-    html += links(dir, {"run.json", "probes.csv", "probes.json", "snapshots/particles.pvd", "video.mp4",
-                        "video.gif", "frames/frame_000000.png", "run.log", "ffmpeg.log"});
+    html +=
+        links(dir, {"run.json", "probes.csv", "probes.json", "snapshots/particles.pvd", "video.mp4",
+                    "video.gif", "frames/frame_000000.png", "run.log", "ffmpeg.log"});
     html += "</body>\n</html>\n";
     return write_page(dir, html);
   } catch (const std::exception&) {
@@ -199,7 +226,8 @@ bool write_batch_page(const std::string& out_dir, const json& summary) {
     std::string html = head("slosh " + kind);
     if (summary.contains("differing_keys") && !summary["differing_keys"].empty()) {
       html += "<p>The runs differ in:";
-      for (const json& k : summary["differing_keys"]) html += " <code>" + html_escape(value_text(k)) + "</code>";
+      for (const json& k : summary["differing_keys"])
+        html += " <code>" + html_escape(value_text(k)) + "</code>";
       html += ". The video shows them on one clock and one colour scale.</p>\n";
     }
     html += "<h2>Summary figures</h2>\n<table><tr><th>run</th><th>differs by</th><th>status</th>" +
@@ -209,8 +237,8 @@ bool write_batch_page(const std::string& out_dir, const json& summary) {
       html += "<tr><td><a href=\"" + html_escape(name) + "/index.html\">" + html_escape(name) +
               "</a></td><td>" + html_escape(r.value("label", std::string())) + "</td><td>" +
               html_escape(r.value("status", std::string("?"))) +
-              (r.value("reused", false) ? " (reused)" : "") + "</td>" + summary_cells(r.value("summary", json())) +
-              "</tr>\n";
+              (r.value("reused", false) ? " (reused)" : "") + "</td>" +
+              summary_cells(r.value("summary", json())) + "</tr>\n";
     }
     html += "</table>\n";
     html += media(dir);

@@ -3,9 +3,8 @@
 // raw files, all by relative paths so the directory can be moved or served as it is.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace slosh::app {
 

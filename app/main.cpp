@@ -8,8 +8,8 @@
 #include <csignal>
 #include <cstdlib>
 #include <exception>
-#include <memory>
 #include <iostream>
+#include <memory>
 #include <new>
 #include <string>
 #include <vector>
@@ -56,14 +56,16 @@ bool unknown_command(int argc, char** argv, const CLI::App& app, std::string& wo
 
 int slosh_main(int argc, char** argv) {
   slosh::app::wait_passively(argv);  // before anything else: it may restart the program
-  CLI::App app{"slosh: 2D MPS-FSI sloshing simulator (Yang et al. 2018) for a rolling tank with an "
-               "elastic baffle, with a headless renderer."};
+  CLI::App app{
+      "slosh: 2D MPS-FSI sloshing simulator (Yang et al. 2018) for a rolling tank with an "
+      "elastic baffle, with a headless renderer."};
   app.require_subcommand(1);
   app.set_version_flag("--version", SLOSH_VERSION);
 
-  CLI::App* run = app.add_subcommand("run", "simulate a scene; writes run.json, probes.csv, "
-                                            "snapshots/ and (unless --no-render) frames/ and "
-                                            "video.mp4");
+  CLI::App* run = app.add_subcommand("run",
+                                     "simulate a scene; writes run.json, probes.csv, "
+                                     "snapshots/ and (unless --no-render) frames/ and "
+                                     "video.mp4");
   std::string scene_file, out_dir;
   std::vector<std::string> sets;
   bool no_render = false, resume = false;
@@ -95,10 +97,11 @@ int slosh_main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)
       ->type_name("MIN");
   bool preview = false;
-  run->add_flag("--preview", preview,
-                "a quick look: the scene coarser (resolution.l0 doubled, or x1.75, x1.5, x1.25 where "
-                "a solid needs it; time.dt_max with it; solids three particles across) and 640 px frames, "
-                "into out/<scene name>-preview by default; run.json \"preview\" lists the changes");
+  run->add_flag(
+      "--preview", preview,
+      "a quick look: the scene coarser (resolution.l0 doubled, or x1.75, x1.5, x1.25 where "
+      "a solid needs it; time.dt_max with it; solids three particles across) and 640 px frames, "
+      "into out/<scene name>-preview by default; run.json \"preview\" lists the changes");
   run->add_flag("--resume", resume,
                 "continue the run in DIR from its checkpoint, as if it had not stopped (the same "
                 "scene and --set values; a later time.end extends a finished run)");
@@ -122,15 +125,18 @@ int slosh_main(int argc, char** argv) {
   bool gif = false;
   int gif_width = 640;
   double gif_fps = 15;
-  rend->add_flag("--gif", gif,
-                 "also write video.gif for slides (ffmpeg, one palette for the animation, looping)");
-  rend->add_option("--gif-width", gif_width, "width of video.gif in pixels (narrower frames keep theirs)")
+  rend->add_flag(
+      "--gif", gif,
+      "also write video.gif for slides (ffmpeg, one palette for the animation, looping)");
+  rend->add_option("--gif-width", gif_width,
+                   "width of video.gif in pixels (narrower frames keep theirs)")
       ->capture_default_str()
       ->check(CLI::Range(16, 16384))
       ->type_name("PX");
-  rend->add_option("--gif-fps", gif_fps,
-                   "frames per second of video.gif at most: every k-th frame, k = round(render.fps / "
-                   "this)")
+  rend->add_option(
+          "--gif-fps", gif_fps,
+          "frames per second of video.gif at most: every k-th frame, k = round(render.fps / "
+          "this)")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 100.0))
       ->type_name("F");
@@ -142,7 +148,8 @@ int slosh_main(int argc, char** argv) {
   std::string word;
   if (unknown_command(argc, argv, app, word)) {
     std::string known;
-    for (const CLI::App* sub : app.get_subcommands([](const CLI::App* c) { return !c->get_group().empty(); }))
+    for (const CLI::App* sub :
+         app.get_subcommands([](const CLI::App* c) { return !c->get_group().empty(); }))
       known += sub->get_name() + ", ";
     std::cerr << "slosh: unknown command \"" << word << "\" (expected one of " << known
               << "or --help)\n";

@@ -31,7 +31,9 @@ bool lattice_fits(const SceneDesc& d, double l0) {
   return true;
 }
 
-int even(double v) { return std::max(16, 2 * static_cast<int>(std::lround(0.5 * v))); }
+int even(double v) {
+  return std::max(16, 2 * static_cast<int>(std::lround(0.5 * v)));
+}
 
 }  // namespace
 
@@ -59,11 +61,13 @@ PreviewPlan plan_preview(const LoadedScene& scene) {
   }
   for (std::size_t k = 0; k < d.solids.size(); ++k) {
     const SolidDesc& sd = d.solids[k];
-    const double thin = std::min(sd.rect.max.x() - sd.rect.min.x(), sd.rect.max.y() - sd.rect.min.y());
+    const double thin =
+        std::min(sd.rect.max.x() - sd.rect.min.x(), sd.rect.max.y() - sd.rect.min.y());
     const double spacing = std::max(sd.spacing_ratio * d.l0, thin / 3);
     const double ratio = std::min(1.0, spacing / (f * d.l0));
     if (std::abs(ratio - sd.spacing_ratio) > 1e-12 * sd.spacing_ratio)
-      change("solids." + std::to_string(k) + ".spacing_ratio", r["solids"][k]["spacing_ratio"], ratio);
+      change("solids." + std::to_string(k) + ".spacing_ratio", r["solids"][k]["spacing_ratio"],
+             ratio);
   }
   const int w = r["render"]["width"], h = r["render"]["height"];
   if (w > 640) {

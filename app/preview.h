@@ -3,10 +3,9 @@
 // preview scene like any other, and run.json records what changed ("preview").
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "scene_loader.h"
 

@@ -7,24 +7,24 @@
 
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
-#include <deque>
-#include <mutex>
-#include <thread>
-#include <utility>
-#include <vector>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "html_page.h"
 #include "image.h"
 #include "probe_table.h"
-#include "snapshot.h"
 #include "run_renderer.h"
+#include "snapshot.h"
 #include "video.h"
 
 namespace slosh {
@@ -64,7 +64,8 @@ render::Range range(const json& v, const std::string& key) {
 render::RenderSettings render_settings_from_run_json(const json& run, const RenderRequest& req) {
   render::RenderSettings set;
   const json* scene = find(run, "scene");
-  if (!scene || !scene->is_object()) throw std::invalid_argument("scene is missing (the resolved scene)");
+  if (!scene || !scene->is_object())
+    throw std::invalid_argument("scene is missing (the resolved scene)");
   if (const json* v = find(*scene, "name")) {
     if (!v->is_string()) throw std::invalid_argument("scene.name must be a string");
     set.scene_name = v->get<std::string>();
@@ -95,16 +96,21 @@ render::RenderSettings render_settings_from_run_json(const json& run, const Rend
     if (const json* v = find(*r, "width")) set.width = positive_int(*v, "scene.render.width");
     if (const json* v = find(*r, "height")) set.height = positive_int(*v, "scene.render.height");
     if (const json* v = find(*r, "fps")) set.fps = positive_int(*v, "scene.render.fps");
-    if (const json* v = find(*r, "pressure_range")) set.pressure_range = range(*v, "scene.render.pressure_range");
-    if (const json* v = find(*r, "stress_range")) set.stress_range = range(*v, "scene.render.stress_range");
-    if (const json* v = find(*r, "speed_range")) set.speed_range = range(*v, "scene.render.speed_range");
+    if (const json* v = find(*r, "pressure_range"))
+      set.pressure_range = range(*v, "scene.render.pressure_range");
+    if (const json* v = find(*r, "stress_range"))
+      set.stress_range = range(*v, "scene.render.stress_range");
+    if (const json* v = find(*r, "speed_range"))
+      set.speed_range = range(*v, "scene.render.speed_range");
   }
   if (req.field) field = *req.field;
   if (req.frame) frame = *req.frame;
   if (!field.empty() && !render::parse_field(field, set.field))
-    throw std::invalid_argument("field \"" + field + "\" (scene.render.field / --field) must be pressure, stress or speed");
+    throw std::invalid_argument(
+        "field \"" + field + "\" (scene.render.field / --field) must be pressure, stress or speed");
   if (!frame.empty() && !render::parse_view_frame(frame, set.frame))
-    throw std::invalid_argument("frame \"" + frame + "\" (scene.render.frame / --frame) must be lab or tank");
+    throw std::invalid_argument("frame \"" + frame +
+                                "\" (scene.render.frame / --frame) must be lab or tank");
   return set;
 }
 
@@ -226,7 +232,8 @@ struct RunFrames::Impl {
         } catch (const std::exception& e) {
           throw std::runtime_error("cannot read snapshot " + item.second + ": " + e.what());
         }
-        const std::string png = writer.write(frames_dir, item.first, snap, have_probes ? &probes : nullptr);
+        const std::string png =
+            writer.write(frames_dir, item.first, snap, have_probes ? &probes : nullptr);
         if (fresh && live_every_s > 0 && Clock::now() >= next_live) {
           writer.finish();  // the PNG is complete before it is copied (rethrows a failed write)
           try {
@@ -263,12 +270,15 @@ struct RunFrames::Impl {
   }
 };
 
-RunFrames::RunFrames(std::size_t queue_bound, double live_every_s) : impl_(std::make_unique<Impl>()) {
+RunFrames::RunFrames(std::size_t queue_bound, double live_every_s)
+    : impl_(std::make_unique<Impl>()) {
   impl_->bound = std::max<std::size_t>(1, queue_bound);
   impl_->live_every_s = live_every_s;
 }
 
-RunFrames::~RunFrames() { impl_->join(); }
+RunFrames::~RunFrames() {
+  impl_->join();
+}
 
 void RunFrames::start(const std::string& run_dir, const std::vector<std::string>& snapshots) {
   namespace fs = std::filesystem;
@@ -317,7 +327,9 @@ bool RunFrames::snapshot(const std::string& file) {
   return true;
 }
 
-void RunFrames::stop() { impl_->join(); }
+void RunFrames::stop() {
+  impl_->join();
+}
 
 std::string RunFrames::error() const {
   std::lock_guard<std::mutex> lock(impl_->mu);
@@ -342,8 +354,9 @@ int RunFrames::finish() {
   }
   m.cv.notify_all();
   if (working && m.thread.joinable())
-    std::fprintf(stderr, "slosh render: %d of %d frames drawn while the run went; now %d more, the "
-                         "plots and video.mp4 (ffmpeg, libx264)\n",
+    std::fprintf(stderr,
+                 "slosh render: %d of %d frames drawn while the run went; now %d more, the "
+                 "plots and video.mp4 (ffmpeg, libx264)\n",
                  m.next_index - left, m.next_index, left);
   if (m.thread.joinable()) m.thread.join();
   std::string message;
@@ -365,8 +378,8 @@ int RunFrames::finish() {
     } catch (const std::exception& e) {
       std::cerr << "slosh render: warning: " << e.what() << ": no plots\n";
     }
-    code = render::finish_run_render(m.dir.string(), m.settings, have_probes ? &probes : nullptr, {},
-                                     message);
+    code = render::finish_run_render(m.dir.string(), m.settings, have_probes ? &probes : nullptr,
+                                     {}, message);
   }
   if (code != 0) {
     std::cerr << "slosh render: " << message << "\n";
@@ -431,7 +444,8 @@ int render_run(const std::string& run_dir, const RenderRequest& req) {
     return result.code;
   }
   if (req.progress) {
-    std::cerr << "slosh render: " << result.frames << " frames in " << (fs::path(run_dir) / "frames").string();
+    std::cerr << "slosh render: " << result.frames << " frames in "
+              << (fs::path(run_dir) / "frames").string();
     if (req.video) std::cerr << ", video " << (fs::path(run_dir) / "video.mp4").string();
     if (req.gif) std::cerr << ", " << (fs::path(run_dir) / "video.gif").string();
     std::cerr << "\n";

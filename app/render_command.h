@@ -3,10 +3,9 @@
 #pragma once
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "frame_renderer.h"
 #include "run_driver.h"
@@ -14,7 +13,8 @@
 namespace slosh {
 
 struct RenderRequest {
-  std::optional<std::string> field;  // "pressure" | "stress" | "speed"; overrides scene.render.field
+  std::optional<std::string>
+      field;  // "pressure" | "stress" | "speed"; overrides scene.render.field
   std::optional<std::string> frame;  // "lab" | "tank"; overrides scene.render.frame
   bool video = true;                 // false: frames and plots only
   bool gif = false;                  // also video.gif (slides): every k-th frame, palette per file
@@ -71,9 +71,10 @@ class RunFrames : public app::FrameSink {
   std::unique_ptr<Impl> impl_;
 };
 
-// run.json -> settings: scene.name, scene.time.end, scene.tank.width/height, scene.tank.motion.amplitude_deg and
-// the optional scene.render keys field, frame, width, height, fps, pressure_range,
-// stress_range, speed_range ([lo, hi]). Throws std::invalid_argument naming the key.
+// run.json -> settings: scene.name, scene.time.end, scene.tank.width/height,
+// scene.tank.motion.amplitude_deg and the optional scene.render keys field, frame, width, height,
+// fps, pressure_range, stress_range, speed_range ([lo, hi]). Throws std::invalid_argument naming
+// the key.
 render::RenderSettings render_settings_from_run_json(const nlohmann::json& run,
                                                      const RenderRequest& req = {});
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <new>
 #include <optional>
 #include <ostream>
@@ -70,7 +70,11 @@ class Progress {
  public:
   // t_start: where this process started (a resumed run's checkpoint), for the rate and ETA
   Progress(double t_start, double t_end, bool tty, std::ostream& log)
-      : t_start_(t_start), t_end_(t_end), tty_(tty), log_(log), start_(Clock::now()),
+      : t_start_(t_start),
+        t_end_(t_end),
+        tty_(tty),
+        log_(log),
+        start_(Clock::now()),
         last_(start_) {}
 
   void update(double t, long steps) {
@@ -164,10 +168,10 @@ struct RunRecord {
   long wall_crossings = 0;  // fluid particles put back inside the walls: should stay 0
   std::vector<std::string> warnings;
   std::string render = "pending";
-  json invocation;          // run_info.h
-  json preview = nullptr;   // preview.h: what --preview changed
-  json summary = nullptr;   // summary.h, once the run ended
-  double render_wall_s = 0;    // after the simulation: the remaining frames, plots, video
+  json invocation;                 // run_info.h
+  json preview = nullptr;          // preview.h: what --preview changed
+  json summary = nullptr;          // summary.h, once the run ended
+  double render_wall_s = 0;        // after the simulation: the remaining frames, plots, video
   FrameSink::Times render_thread;  // the frames drawn while the run went
 
   json to_json() const {
@@ -296,7 +300,7 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
       if (!kept) fs::remove(entry);
     }
     if (!options.resume) fs::remove(ck_path);  // an earlier run's, not this one's
-    fs::remove(dir / "live.png");  // an earlier run's latest frame
+    fs::remove(dir / "live.png");              // an earlier run's latest frame
   } catch (const fs::filesystem_error& e) {
     log << "slosh: cannot create the run directory " << dir << ": " << e.what() << '\n';
     return kExitBadInput;
@@ -319,7 +323,8 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     log << "slosh: warning: " << scene.file << ": " << w << '\n';
   const fs::path run_json = dir / "run.json";
   auto save_record = [&]() {
-    write_atomic(run_json, rec.to_json().dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+    write_atomic(run_json,
+                 rec.to_json().dump(2, ' ', false, json::error_handler_t::replace) + "\n");
   };
 
   const auto start = Clock::now();

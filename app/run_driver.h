@@ -1,15 +1,15 @@
-// `slosh run`: steps a Simulation to time.end and writes the run directory (docs/DESIGN.md section 4):
-// run.json, probes.csv, snapshots/particles_NNNNNN.vtp + particles.pvd, and the frames (drawn by
-// RunOptions::frames while the run goes) and video; checkpoint.bin while a long run is under way (--resume).
+// `slosh run`: steps a Simulation to time.end and writes the run directory (docs/DESIGN.md section
+// 4): run.json, probes.csv, snapshots/particles_NNNNNN.vtp + particles.pvd, and the frames (drawn
+// by RunOptions::frames while the run goes) and video; checkpoint.bin while a long run is under way
+// (--resume).
 #pragma once
 
 #include <functional>
 #include <iosfwd>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "probes.h"
 #include "scene_loader.h"
@@ -50,7 +50,7 @@ struct RunOptions {
   // Draws the frames while the run goes, then the plots and the video. Null: no frames or video
   // (--no-render, or a build without the renderer).
   std::shared_ptr<FrameSink> frames;
-  int threads = 0;         // recorded in run.json; 0 = the OpenMP default (all cores)
+  int threads = 0;  // recorded in run.json; 0 = the OpenMP default (all cores)
   std::vector<std::string> command_line, sets;  // recorded in run.json ("invocation")
   bool progress_tty = false;  // true: a redrawn progress bar; false: plain lines every ~10 %
   // Wall seconds between checkpoints (DIR/checkpoint.bin, checkpoint.h; the end state is saved
@@ -73,8 +73,8 @@ struct RunOptions {
 // errors go to `log`. Whatever was computed stays on disk when the run fails.
 int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream& log);
 
-std::string default_run_dir(const LoadedScene& scene);  // out/<name>
-std::string probes_header(bool front);                  // the probes.csv header row
+std::string default_run_dir(const LoadedScene& scene);          // out/<name>
+std::string probes_header(bool front);                          // the probes.csv header row
 std::string probes_row(const Probes& p, double t, bool front);  // one row; empty cells for nullopt
 
 }  // namespace slosh::app

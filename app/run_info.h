@@ -4,10 +4,9 @@
 // and meaning.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace slosh::app {
 

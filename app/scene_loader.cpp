@@ -25,9 +25,12 @@ namespace {
 
 const char* pressure_solver_name(PressureSolverKind kind) {
   switch (kind) {
-    case PressureSolverKind::Amg: return "amg";
-    case PressureSolverKind::Cg: return "cg";
-    case PressureSolverKind::Cholmod: return "cholmod";
+    case PressureSolverKind::Amg:
+      return "amg";
+    case PressureSolverKind::Cg:
+      return "cg";
+    case PressureSolverKind::Cholmod:
+      return "cholmod";
   }
   return "cholmod";
 }
@@ -129,9 +132,10 @@ std::vector<KeySpec> make_schema() {
     k.hi = le(5);
   }
   {
-    KeySpec& k = add("resolution.neighbour_skin", KeyType::Number, d.neighbour_skin, "",
-                     "Verlet skin of the neighbour lists / l0: a list is searched anew only when "
-                     "a particle has moved half of it; results do not depend on it, only the speed");
+    KeySpec& k =
+        add("resolution.neighbour_skin", KeyType::Number, d.neighbour_skin, "",
+            "Verlet skin of the neighbour lists / l0: a list is searched anew only when "
+            "a particle has moved half of it; results do not depend on it, only the speed");
     k.lo = ge(0);
     k.hi = le(2);
   }
@@ -214,8 +218,8 @@ std::vector<KeySpec> make_schema() {
     k.hi = le(25000);
   }
   {
-    KeySpec& k =
-        add("solids[].youngs_modulus", KeyType::Number, sd.youngs_modulus, "Pa", "Young's modulus E");
+    KeySpec& k = add("solids[].youngs_modulus", KeyType::Number, sd.youngs_modulus, "Pa",
+                     "Young's modulus E");
     k.lo = gt(0);
     k.hi = le(1e12);
   }
@@ -294,7 +298,8 @@ std::vector<KeySpec> make_schema() {
       "(incomplete-Cholesky preconditioned CG, warm-started) or \"cholmod\" (sparse Cholesky)")
       .choices = {"amg", "cg", "cholmod"};
   add("pressure.cg_tolerance", KeyType::Number, d.cg_tolerance, "",
-      "amg, cg: relative residual tolerance (looser than 1e-2 is no pressure solve; tighter than 1e-14 "
+      "amg, cg: relative residual tolerance (looser than 1e-2 is no pressure solve; tighter than "
+      "1e-14 "
       "is below round-off; 1e-8 moves the probes no more than round-off does, BENCHMARKS.md)");
   {
     KeySpec& k = s.back();
@@ -450,8 +455,9 @@ class ParseGuard {
 
   bool operator()(int depth, json::parse_event_t event, json& parsed) {
     if (depth > kMaxSceneDepth)
-      throw SceneError(name_, path(), "nested deeper than " + std::to_string(kMaxSceneDepth) +
-                                          " levels (a scene needs a handful)");
+      throw SceneError(name_, path(),
+                       "nested deeper than " + std::to_string(kMaxSceneDepth) +
+                           " levels (a scene needs a handful)");
     switch (event) {
       case json::parse_event_t::object_start:
         frames_.push_back({true, {}, {}, 0});
@@ -501,7 +507,8 @@ json load_layer(const fs::path& file, std::vector<fs::path>& stack, Origins& ori
                 const std::string& referrer) {
   const std::string name = file.string();
   if (!valid_utf8(name))
-    throw SceneError(referrer.empty() ? "(scene file)" : referrer, referrer.empty() ? "" : "extends",
+    throw SceneError(referrer.empty() ? "(scene file)" : referrer,
+                     referrer.empty() ? "" : "extends",
                      "the file name is not valid UTF-8 (it goes into run.json): rename the file");
   std::error_code ec;
   const fs::path canon = fs::weakly_canonical(file, ec);
@@ -521,8 +528,8 @@ json load_layer(const fs::path& file, std::vector<fs::path>& stack, Origins& ori
     if (!referrer.empty())
       throw SceneError(referrer, "extends",
                        "cannot read the base scene " + name + " (" + std::strerror(errno) + ")");
-    throw SceneError(name, "", std::string("cannot read the scene file (") + std::strerror(errno) +
-                                   ")");
+    throw SceneError(name, "",
+                     std::string("cannot read the scene file (") + std::strerror(errno) + ")");
   }
   // read at most one byte past the limit: /dev/zero or a huge file is refused, not slurped
   std::string text(kMaxSceneBytes + 1, '\0');
@@ -530,8 +537,9 @@ json load_layer(const fs::path& file, std::vector<fs::path>& stack, Origins& ori
   if (in.bad()) throw SceneError(name, "", "cannot read the scene file (a directory?)");
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > kMaxSceneBytes)
-    throw SceneError(name, "", "larger than " + std::to_string(kMaxSceneBytes / 1024) +
-                                   " KiB: not a scene file (scenes are a few KiB)");
+    throw SceneError(name, "",
+                     "larger than " + std::to_string(kMaxSceneBytes / 1024) +
+                         " KiB: not a scene file (scenes are a few KiB)");
   json doc = parse_scene_text(text, name);
 
   json result = json::object();
@@ -770,8 +778,7 @@ void check_geometry(const json& r, const Resolver& res) {
       if (!held)
         res.fail(join(join(item, "clamp"), std::to_string(c)),
                  "expected a side on a tank face or on a wall, got \"" + side + "\" at " +
-                     (vertical ? "x = " : "y = ") + fmt_number(at) +
-                     " m, which touches neither");
+                     (vertical ? "x = " : "y = ") + fmt_number(at) + " m, which touches neither");
     }
   }
 
@@ -804,8 +811,8 @@ void check_duration(const json& r, const Resolver& res, std::vector<std::string>
                                   " steps to time.end, got at least " + buf + " steps");
     // the Courant bound with the speed of a wave as deep as the tank, sqrt(g H)
     const double l0 = r["resolution"]["l0"], g = r["gravity"], H = r["tank"]["height"];
-    const double dt = std::min(t["dt_max"].get<double>(),
-                               t["courant"].get<double>() * l0 / std::sqrt(g * H));
+    const double dt =
+        std::min(t["dt_max"].get<double>(), t["courant"].get<double>() * l0 / std::sqrt(g * H));
     const double estimate = end / dt;
     std::snprintf(buf, sizeof buf, "%.3g", estimate);
     if (estimate > kWarnSteps && warnings)

@@ -26,14 +26,14 @@ class SceneError : public std::runtime_error {
 };
 
 enum class KeyType {
-  Section,     // object whose keys are the table entries below it
-  Number,      // double
-  Integer,     // whole number
+  Section,  // object whose keys are the table entries below it
+  Number,   // double
+  Integer,  // whole number
   Bool,
-  String,      // free text or one of `choices`
-  Point,       // [x, y]
-  Range,       // [lo, hi] with lo < hi
-  List,        // items described by the entry KEY[]
+  String,  // free text or one of `choices`
+  Point,   // [x, y]
+  Range,   // [lo, hi] with lo < hi
+  List,    // items described by the entry KEY[]
 };
 
 // Bounds on numbers; a missing bound is unbounded.
@@ -60,11 +60,11 @@ struct KeySpec {
 // Limits on what a scene file may be (scenes/README.md): beyond them the input is refused with
 // SceneError before it can exhaust the stack, the memory or the time.
 inline constexpr std::size_t kMaxSceneBytes = 1 << 20;  // one scene file
-inline constexpr int kMaxSceneDepth = 32;                // JSON nesting
-inline constexpr std::size_t kMaxExtendsChain = 32;      // scenes in one extends chain
-inline constexpr std::size_t kMaxListItems = 1000;       // fluid.blocks, walls, solids, ...
-inline constexpr double kMaxSteps = 1e9;                 // time steps a run may take at least
-inline constexpr double kWarnSteps = 1e7;                // ... beyond this the loader warns
+inline constexpr int kMaxSceneDepth = 32;               // JSON nesting
+inline constexpr std::size_t kMaxExtendsChain = 32;     // scenes in one extends chain
+inline constexpr std::size_t kMaxListItems = 1000;      // fluid.blocks, walls, solids, ...
+inline constexpr double kMaxSteps = 1e9;                // time steps a run may take at least
+inline constexpr double kWarnSteps = 1e7;               // ... beyond this the loader warns
 
 // The schema: every key a scene understands. Parents come before their children.
 const std::vector<KeySpec>& scene_schema();

@@ -41,7 +41,8 @@ const std::vector<SummaryFigure>& summary_figures() {
 
 std::optional<double> summary_value(const RunSummary& s, const std::string& key) {
   if (key == "broken_bonds")
-    return s.broken_bonds ? std::optional<double>(static_cast<double>(*s.broken_bonds)) : std::nullopt;
+    return s.broken_bonds ? std::optional<double>(static_cast<double>(*s.broken_bonds))
+                          : std::nullopt;
   for (const SummaryFigure& f : summary_figures())
     if (key == f.key) return s.*f.value;
   return std::nullopt;

@@ -3,23 +3,22 @@
 // not have (no baffle: no tip; too short for a spectrum) are null.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "probe_table.h"
 
 namespace slosh::app {
 
 struct RunSummary {
-  std::optional<double> tip_half_range;   // m, half the peak-to-peak range of tip_dx
-  std::optional<double> wave_right_max;   // m, the largest wave_right
-  std::optional<double> p_right_peak;     // Pa, the largest p_right
-  std::optional<double> tip_peak_hz;      // Hz, spectral peak of tip_dx (see summarize)
-  std::optional<long> broken_bonds;       // at the end of the run
-  std::optional<double> wall_s;           // s, the simulation's wall time (run.json)
+  std::optional<double> tip_half_range;  // m, half the peak-to-peak range of tip_dx
+  std::optional<double> wave_right_max;  // m, the largest wave_right
+  std::optional<double> p_right_peak;    // Pa, the largest p_right
+  std::optional<double> tip_peak_hz;     // Hz, spectral peak of tip_dx (see summarize)
+  std::optional<long> broken_bonds;      // at the end of the run
+  std::optional<double> wall_s;          // s, the simulation's wall time (run.json)
 };
 
 // One summary figure: its key in JSON, a heading for tables and plots, its unit in tables and

@@ -121,8 +121,10 @@ int sweep_command(const SweepArgs& args, const std::vector<std::string>& command
   }
 
   BatchOptions options;
-  const std::string default_dir = "out/sweep_" + (runs.empty() ? std::string("scene") : runs[0].scene.desc.name);
-  options.out_dir = fs::absolute(args.out_dir.empty() ? default_dir : args.out_dir).lexically_normal().string();
+  const std::string default_dir =
+      "out/sweep_" + (runs.empty() ? std::string("scene") : runs[0].scene.desc.name);
+  options.out_dir =
+      fs::absolute(args.out_dir.empty() ? default_dir : args.out_dir).lexically_normal().string();
   options.jobs = args.jobs;
   options.render = !args.no_render;
   options.video = !args.no_video;
@@ -138,7 +140,8 @@ int sweep_command(const SweepArgs& args, const std::vector<std::string>& command
 
   if (!args.emit.empty()) {
     std::ofstream out(args.emit, std::ios::trunc);
-    out << "# slosh sweep: one command per run, in any order, from any directory; then the last line's\n"
+    out << "# slosh sweep: one command per run, in any order, from any directory; then the last "
+           "line's\n"
            "# command gathers the finished runs into "
         << options.out_dir << "/sweep.md\n";
     for (const BatchRun& r : runs) {
@@ -161,7 +164,8 @@ int sweep_command(const SweepArgs& args, const std::vector<std::string>& command
       return kExitBadInput;
     }
     std::cerr << "slosh sweep: wrote " << runs.size() << " run commands to " << args.emit
-              << "; after them, gather with:\n" << joined_command(gather) << '\n';
+              << "; after them, gather with:\n"
+              << joined_command(gather) << '\n';
     return kExitOk;
   }
 
@@ -224,9 +228,12 @@ int sweep_command(const SweepArgs& args, const std::vector<std::string>& command
     return kExitBadInput;
   }
   int run_rc = 0;
-  if (!args.gather) run_rc = execute_batch(runs, options, std::cerr);
+  if (!args.gather)
+    run_rc = execute_batch(runs, options, std::cerr);
   else
-    for (BatchRun& r : runs) r.reused = finished_run_matches((fs::path(options.out_dir) / r.name).string(), r.scene.resolved);
+    for (BatchRun& r : runs)
+      r.reused =
+          finished_run_matches((fs::path(options.out_dir) / r.name).string(), r.scene.resolved);
   const int gather_rc = gather_batch(runs, options, std::cerr);
   return run_rc != 0 ? run_rc : gather_rc;
 }

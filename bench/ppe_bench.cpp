@@ -60,7 +60,8 @@ Row measure(double l0, bool shuffled, int repeat) {
   for (Eigen::Index i = 0; i < s.size(); ++i)  // a small compression, as after a gravity step
     if (s.kind[i] == Kind::Fluid) s.x(1, i) *= 0.999;
   if (shuffled) s = shuffle(s);
-  const KernelConstants k = reference_constants(l0, 2.1 * l0), kl = reference_constants(l0, 3.1 * l0);
+  const KernelConstants k = reference_constants(l0, 2.1 * l0),
+                        kl = reference_constants(l0, 3.1 * l0);
   NeighbourList nl;
   nl.set_box(Eigen::Vector2d(-0.02, -0.02), Eigen::Vector2d(0.63, 0.37), k.re, kl.re);
   nl.build(s.x);
@@ -83,7 +84,8 @@ Row measure(double l0, bool shuffled, int repeat) {
       const auto t0 = std::chrono::steady_clock::now();
       solve_ppe(sys, solver, p);
       best = std::min(
-          best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+          best,
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
     return best;
   };
@@ -96,8 +98,9 @@ Row measure(double l0, bool shuffled, int repeat) {
   row.amg_ms = time_ms(*amg, p_amg);
   row.amg_iterations = amg->last_iterations();
   row.amg_levels = amg->levels();
-  row.rel_diff = std::max({(p_chol - p_cg).norm(), (p_chol - p_amd).norm(), (p_chol - p_amg).norm()}) /
-                 p_chol.norm();
+  row.rel_diff =
+      std::max({(p_chol - p_cg).norm(), (p_chol - p_amd).norm(), (p_chol - p_amg).norm()}) /
+      p_chol.norm();
   return row;
 }
 
@@ -109,21 +112,27 @@ int main(int argc, char** argv) {
   const int repeat = options.repeat;
   std::ostringstream table;
   table << "Rows written by bench/ppe_bench.cpp (`build/bench/slosh_ppe_bench --repeat " << repeat
-        << "`): one cold solve of the still oil tank's PPE (0.1 % compression), fastest of the repeats,\n"
+        << "`): one cold solve of the still oil tank's PPE (0.1 % compression), fastest of the "
+           "repeats,\n"
         << "assembly excluded; ICCG to a relative residual of " << SceneDesc{}.cg_tolerance
         << " (the scenes' default), its incomplete Cholesky factor in\n"
-        << "the particles' own order (natural, what runs use) and in Eigen's minimum-degree order (AMD,\n"
-        << "recomputed with each factorisation). Particles in the tank's lattice order, and shuffled.\n"
+        << "the particles' own order (natural, what runs use) and in Eigen's minimum-degree order "
+           "(AMD,\n"
+        << "recomputed with each factorisation). Particles in the tank's lattice order, and "
+           "shuffled.\n"
         << "All solvers in one run, on " << slosh::bench::cpu_model() << " (1-min load "
         << slosh::bench::load_average() << " at the start).\n\n"
-        << "| l0 (mm) | particle order | unknowns | nonzeros | CHOLMOD ms | ICCG natural ms | iterations | ICCG AMD ms | iterations | AMG-CG ms | iterations | levels | ICCG natural us/unknown | AMG-CG us/unknown | max |p - p_chol| / |p_chol| |\n"
+        << "| l0 (mm) | particle order | unknowns | nonzeros | CHOLMOD ms | ICCG natural ms | "
+           "iterations | ICCG AMD ms | iterations | AMG-CG ms | iterations | levels | ICCG natural "
+           "us/unknown | AMG-CG us/unknown | max |p - p_chol| / |p_chol| |\n"
         << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (double l0 : {0.004, 0.002, 0.001})
     for (bool shuffled : {false, true}) {
       const Row r = measure(l0, shuffled, repeat);
       char line[400];
       std::snprintf(line, sizeof line,
-                    "| %.0f | %s | %ld | %ld | %.1f | %.1f | %d | %.1f | %d | %.1f | %d | %d | %.2f | %.2f | %.1e |\n",
+                    "| %.0f | %s | %ld | %ld | %.1f | %.1f | %d | %.1f | %d | %.1f | %d | %d | "
+                    "%.2f | %.2f | %.1e |\n",
                     1e3 * r.l0, r.shuffled ? "shuffled" : "lattice", r.unknowns, r.nonzeros,
                     r.cholmod_ms, r.cg_ms, r.cg_iterations, r.amd_ms, r.amd_iterations, r.amg_ms,
                     r.amg_iterations, r.amg_levels, 1e3 * r.cg_ms / r.unknowns,

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "frame_renderer.h"
-#include "machine_info.h"
 #include "image.h"
+#include "machine_info.h"
 
 namespace {
 
@@ -43,8 +43,10 @@ slosh::Snapshot synthetic_state(double l0) {
   for (int layer = 0; layer < 4; ++layer) {
     const double o = (layer + 0.5) * l0;
     const Kind k = layer < 2 ? Kind::Wall : Kind::Dummy;
-    for (double x = -o; x <= W + o + 1e-9; x += l0) ps.push_back({x, -o, l0, k}), ps.push_back({x, H + o, l0, k});
-    for (double y = 0.5 * l0; y < H; y += l0) ps.push_back({-o, y, l0, k}), ps.push_back({W + o, y, l0, k});
+    for (double x = -o; x <= W + o + 1e-9; x += l0)
+      ps.push_back({x, -o, l0, k}), ps.push_back({x, H + o, l0, k});
+    for (double y = 0.5 * l0; y < H; y += l0)
+      ps.push_back({-o, y, l0, k}), ps.push_back({W + o, y, l0, k});
   }
   for (double y = 0.5 * ls; y < bh; y += ls)
     for (double x = bx0 + 0.5 * ls; x < bx0 + bt; x += ls) ps.push_back({x, y, ls, Kind::Solid});
@@ -111,13 +113,17 @@ void update_markdown(const std::string& path, const std::string& key, const std:
   rows.push_back(row);
   std::ostringstream out;
   out << begin << "\n"
-      << "Rows written by bench/render_bench.cpp (build target slosh_render_bench; each row names its\n"
-      << "command): a synthetic state of the paper's benchmark size at l0 = 2 mm, with the probe strip.\n"
-      << "`draw` is the OSMesa (llvmpipe) render into memory, `png` the PNG encode (render/image.cpp:\n"
+      << "Rows written by bench/render_bench.cpp (build target slosh_render_bench; each row names "
+         "its\n"
+      << "command): a synthetic state of the paper's benchmark size at l0 = 2 mm, with the probe "
+         "strip.\n"
+      << "`draw` is the OSMesa (llvmpipe) render into memory, `png` the PNG encode "
+         "(render/image.cpp:\n"
       << "no filter, zlib level 2, buffers kept from frame to frame) and write. `slosh render`\n"
       << "overlaps the two: one frame's PNG is written while the next is drawn.\n"
       << "The machine is shared: the 1-min load average says how busy it was.\n\n"
-      << "| configuration | particles drawn | frames | draw ms/frame | png ms/frame | total ms/frame | machine (1-min load) | command |\n"
+      << "| configuration | particles drawn | frames | draw ms/frame | png ms/frame | total "
+         "ms/frame | machine (1-min load) | command |\n"
       << "|---|---|---|---|---|---|---|---|\n";
   for (const std::string& r : rows) out << r << "\n";
   text.replace(b, e - b, out.str());
@@ -146,13 +152,20 @@ int main(int argc, char** argv) {
       return 2;
     }
     const std::string v = argv[i + 1];
-    if (a == "--frames") frames = std::atoi(v.c_str());
-    else if (a == "--width") width = std::atoi(v.c_str());
-    else if (a == "--height") height = std::atoi(v.c_str());
-    else if (a == "--out") out_dir = v;
-    else if (a == "--markdown") markdown = v;
-    else if (a == "--field") field = v;
-    else if (a == "--frame") frame = v;
+    if (a == "--frames")
+      frames = std::atoi(v.c_str());
+    else if (a == "--width")
+      width = std::atoi(v.c_str());
+    else if (a == "--height")
+      height = std::atoi(v.c_str());
+    else if (a == "--out")
+      out_dir = v;
+    else if (a == "--markdown")
+      markdown = v;
+    else if (a == "--field")
+      field = v;
+    else if (a == "--frame")
+      frame = v;
     else {
       std::cerr << "slosh_render_bench: unknown option " << a << "\n" << usage;
       return 2;
@@ -163,14 +176,16 @@ int main(int argc, char** argv) {
   slosh::Snapshot snap = synthetic_state(0.002);
   const slosh::ProbeTable probes = synthetic_probes();
   long drawn = 0;
-  for (Eigen::Index i = 0; i < snap.state.size(); ++i) drawn += snap.state.kind[static_cast<std::size_t>(i)] != Kind::Dummy;
+  for (Eigen::Index i = 0; i < snap.state.size(); ++i)
+    drawn += snap.state.kind[static_cast<std::size_t>(i)] != Kind::Dummy;
 
   slosh::render::RenderSettings settings;
   settings.width = width;
   settings.height = height;
   settings.scene_name = "render benchmark (synthetic, l0 = 2 mm)";
   settings.max_roll_deg = 4.0;
-  if (!slosh::render::parse_field(field, settings.field) || !slosh::render::parse_view_frame(frame, settings.frame)) {
+  if (!slosh::render::parse_field(field, settings.field) ||
+      !slosh::render::parse_view_frame(frame, settings.frame)) {
     std::cerr << "--field pressure|stress|speed, --frame lab|tank\n";
     return 2;
   }
@@ -194,13 +209,18 @@ int main(int argc, char** argv) {
     png_s += std::chrono::duration<double>(t2 - t1).count();
   }
   const double draw_ms = 1e3 * draw_s / frames, png_ms = 1e3 * png_s / frames;
-  std::printf("%ld particles drawn (%ld with dummies), %dx%d, %d frames: draw %.1f ms/frame, png %.1f ms/frame, total %.1f ms/frame\n",
-              drawn, static_cast<long>(snap.state.size()), width, height, frames, draw_ms, png_ms, draw_ms + png_ms);
+  std::printf(
+      "%ld particles drawn (%ld with dummies), %dx%d, %d frames: draw %.1f ms/frame, png %.1f "
+      "ms/frame, total %.1f ms/frame\n",
+      drawn, static_cast<long>(snap.state.size()), width, height, frames, draw_ms, png_ms,
+      draw_ms + png_ms);
 
   const std::string machine = slosh::bench::cpu_model(), load = slosh::bench::load_average();
-  const std::string key = std::to_string(width) + "x" + std::to_string(height) + ", l0 = 2 mm, " + field + ", " + frame;
+  const std::string key =
+      std::to_string(width) + "x" + std::to_string(height) + ", l0 = 2 mm, " + field + ", " + frame;
   char row[1024];
-  std::snprintf(row, sizeof row, "| %s | %ld | %d | %.1f | %.1f | %.1f | %s, %u threads, load %s | `%s` |",
+  std::snprintf(row, sizeof row,
+                "| %s | %ld | %d | %.1f | %.1f | %.1f | %s, %u threads, load %s | `%s` |",
                 key.c_str(), drawn, frames, draw_ms, png_ms, draw_ms + png_ms, machine.c_str(),
                 std::thread::hardware_concurrency(), load.c_str(), command.c_str());
   update_markdown(markdown, key, row);

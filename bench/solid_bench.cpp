@@ -70,7 +70,8 @@ int main(int argc, char** argv) {
   const Eigen::Index default_min = ElasticSolid(baffle, 1e-3).parallel_min();
   std::ostringstream table;
   table << "Rows written by bench/solid_bench.cpp (`build/bench/slosh_solid_bench --repeat "
-        << repeat << "`): the baffle of scenes/baffle_les.json alone (break_strain 0.05), under a "
+        << repeat
+        << "`): the baffle of scenes/baffle_les.json alone (break_strain 0.05), under a "
            "sideways load of 30 m/s^2, "
         << kFluidSteps << " calls of advance() over " << 1e3 * kFluidStep
         << " ms each (fastest of the repeats); its sub-steps on one thread, and shared by a team "
@@ -92,9 +93,8 @@ int main(int argc, char** argv) {
     all_same = all_same && same;
     char line[320];
     std::snprintf(line, sizeof line, "| %.1f | %.2f | %ld | %ld | %.1f | %.1f | %.2f | %s | %s |\n",
-                  1e3 * l0, 1e3 * spacing, static_cast<long>(n), one.substeps,
-                  one.us_per_substep, team.us_per_substep,
-                  team.us_per_substep / one.us_per_substep,
+                  1e3 * l0, 1e3 * spacing, static_cast<long>(n), one.substeps, one.us_per_substep,
+                  team.us_per_substep, team.us_per_substep / one.us_per_substep,
                   n >= default_min ? "team" : "one thread", same ? "yes" : "NO");
     std::fputs(line, stdout);
     table << line;

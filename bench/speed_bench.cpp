@@ -189,8 +189,8 @@ class Bench {
   explicit Bench(Options o) : o_(std::move(o)) { fs::create_directories(o_.out); }
 
   // one `slosh run` of scene with the given settings into OUT/name
-  Result run(const std::string& name, const std::string& scene, const std::vector<std::string>& sets,
-             int threads, bool render = false) {
+  Result run(const std::string& name, const std::string& scene,
+             const std::vector<std::string>& sets, int threads, bool render = false) {
     const fs::path dir = fs::path(o_.out) / name;
     fs::remove_all(dir);
     std::vector<std::string> args = {o_.slosh, "run", std::string(SLOSH_SOURCE_DIR) + "/" + scene,
@@ -218,8 +218,9 @@ class Bench {
     }
     r.probes = read_probes(dir / "probes.csv");
     std::cerr << " exit " << r.proc.status << ", " << fmt(r.proc.wall_s, 1) << " s\n";
-    if (!r.ok()) failures_.push_back(name + " (exit " + std::to_string(r.proc.status) + ", see " +
-                                     (dir / "slosh.log").string() + ")");
+    if (!r.ok())
+      failures_.push_back(name + " (exit " + std::to_string(r.proc.status) + ", see " +
+                          (dir / "slosh.log").string() + ")");
     return r;
   }
 
@@ -271,14 +272,18 @@ std::string paths_section(Bench& b, const std::string& command) {
       std::vector<std::string> amg = base;
       amg.push_back(kAmg);
       const Result old = b.run("paths-" + tag + "-today", "scenes/baffle_les.json", today, threads);
-      const Result dflt = b.run("paths-" + tag + "-default", "scenes/baffle_les.json", base, threads);
-      const Result with_amg = b.run("paths-" + tag + "-amg", "scenes/baffle_les.json", amg, threads);
+      const Result dflt =
+          b.run("paths-" + tag + "-default", "scenes/baffle_les.json", base, threads);
+      const Result with_amg =
+          b.run("paths-" + tag + "-amg", "scenes/baffle_les.json", amg, threads);
       for (const Result* r : {&old, &dflt, &with_amg}) {
         const Result& now = *r;
         const bool is_new = r != &old;
         rows += "| " + Bench::fmt(l0, 1) + " | " +
-                (r == &old ? "today" : r == &dflt ? "default" : "default + AMG") + " | " +
-                std::to_string(threads) + " | " + Bench::fmt(window, 3) + " | " +
+                (r == &old    ? "today"
+                 : r == &dflt ? "default"
+                              : "default + AMG") +
+                " | " + std::to_string(threads) + " | " + Bench::fmt(window, 3) + " | " +
                 Bench::fmt(r->particles, 0) + " | " + std::to_string(r->steps) + " | " +
                 Bench::fmt(r->wall_per_simulated(), 1) + " | " +
                 Bench::fmt(r->mega_particle_steps_per_s(), 3) + " | " + stage_cells(*r) + " | " +
@@ -293,10 +298,14 @@ std::string paths_section(Bench& b, const std::string& command) {
   }
   return context("Written by bench/speed_bench.cpp:", command) +
          "`scenes/baffle_les.json` from rest over the window at each spacing, rendering off; "
-         "\"today\" adds `--set " + kTodayPaths[0] + " --set " + kTodayPaths[1] +
+         "\"today\" adds `--set " +
+         kTodayPaths[0] + " --set " + kTodayPaths[1] +
          "` (explicit solid sub-steps, ICCG), \"default\" runs the scene as it is (implicit solid, "
-         "ICCG), \"default + AMG\" adds `--set " + kAmg + "`; the rows of a spacing one after the other on the same "
-         "binary; below 4 mm time.dt_max scales with l0 (0.5 ms at 2 mm). Particles: fluid + wall + "
+         "ICCG), \"default + AMG\" adds `--set " +
+         kAmg +
+         "`; the rows of a spacing one after the other on the same "
+         "binary; below 4 mm time.dt_max scales with l0 (0.5 ms at 2 mm). Particles: fluid + wall "
+         "+ "
          "dummy (the "
          "PPE's and the lists' particles). ms per step by stage (run.json timing.stages_s), the "
          "step's total from the process's wall time; peak memory from the operating system; "
@@ -319,13 +328,13 @@ std::string step_section(Bench& b, const std::string& command) {
   const Result paper = b.run("step-fixed-3e-5", "scenes/baffle_les.json", fixed, 2);
   std::string rows;
   for (const Result* r : {&adaptive, &paper})
-    rows += "| " + std::string(r == &paper ? "fixed 3e-5 s" : "adaptive") + " | " +
-            std::to_string(r->steps) + " | " + Bench::fmt(r->wall_per_simulated(), 1) + " | " +
-            stage_cells(*r) + " | " + Bench::fmt(r->proc.wall_s / adaptive.proc.wall_s, 2) +
-            " | " + Bench::fmt(1e3 * half_range(r->probes.tip), 3) + " | " +
-            (r == &paper ? Bench::fmt(1e3 * max_difference(paper.probes, adaptive.probes), 3)
-                         : "") +
-            " |\n";
+    rows +=
+        "| " + std::string(r == &paper ? "fixed 3e-5 s" : "adaptive") + " | " +
+        std::to_string(r->steps) + " | " + Bench::fmt(r->wall_per_simulated(), 1) + " | " +
+        stage_cells(*r) + " | " + Bench::fmt(r->proc.wall_s / adaptive.proc.wall_s, 2) + " | " +
+        Bench::fmt(1e3 * half_range(r->probes.tip), 3) + " | " +
+        (r == &paper ? Bench::fmt(1e3 * max_difference(paper.probes, adaptive.probes), 3) : "") +
+        " |\n";
   return context("Written by bench/speed_bench.cpp:", command) +
          "`scenes/baffle_les.json` at l0 = 4 mm from rest to t = " + Bench::fmt(window, 2) +
          " s on 2 threads, rendering off: the paper's fixed step against the adaptive one "
@@ -470,8 +479,7 @@ const char* kUsage =
 
 int main(int argc, char** argv) {
   Options o;
-  const std::set<std::string> sections = {"paths", "step", "tolerance", "dambreak", "busy",
-                                          "demo"};
+  const std::set<std::string> sections = {"paths", "step", "tolerance", "dambreak", "busy", "demo"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::optional<std::string> {
@@ -489,7 +497,10 @@ int main(int argc, char** argv) {
       o.write = false;
     } else if (a == "--only" || a == "--l0") {
       const bool only = a == "--only";
-      if (only) o.only.clear(); else o.l0_mm.clear();
+      if (only)
+        o.only.clear();
+      else
+        o.l0_mm.clear();
       for (auto v = value(); v; v = value()) {
         if (only) {
           if (!sections.count(*v)) return bad("unknown section '" + *v + "'");
@@ -497,7 +508,8 @@ int main(int argc, char** argv) {
         } else {
           char* end = nullptr;
           const double mm = std::strtod(v->c_str(), &end);
-          if (*end || !(mm > 0 && mm < 100)) return bad("--l0 takes spacings in mm, not '" + *v + "'");
+          if (*end || !(mm > 0 && mm < 100))
+            return bad("--l0 takes spacings in mm, not '" + *v + "'");
           o.l0_mm.push_back(mm);
         }
       }
@@ -508,7 +520,8 @@ int main(int argc, char** argv) {
       if (a == "--scale") {
         char* end = nullptr;
         o.scale = std::strtod(v->c_str(), &end);
-        if (*end || !(o.scale > 0 && o.scale <= 100)) return bad("--scale takes a number in (0, 100]");
+        if (*end || !(o.scale > 0 && o.scale <= 100))
+          return bad("--scale takes a number in (0, 100]");
       } else if (a == "--slosh") {
         o.slosh = *v;
       } else {
@@ -543,8 +556,9 @@ int main(int argc, char** argv) {
     if (!o.only.count(s.key)) continue;
     const std::string body = s.make(b, command);
     std::cout << s.heading << "\n\n" << body << "\n";
-    if (o.write) slosh::bench::write_marked_section(o.markdown, std::string("speed-") + s.key,
-                                                    s.heading, body);
+    if (o.write)
+      slosh::bench::write_marked_section(o.markdown, std::string("speed-") + s.key, s.heading,
+                                         body);
   }
   for (const auto& f : b.failures()) std::cerr << "slosh_speed_bench: run failed: " << f << "\n";
   return b.failures().empty() ? 0 : 1;

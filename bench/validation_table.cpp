@@ -46,7 +46,7 @@ struct Options {
   std::string section;  // convergence: a table of its own, "convergence-SECTION"
   std::string out = std::string(SLOSH_SOURCE_DIR) + "/VALIDATION.md";
   std::vector<std::string> sets;  // --set overrides for every run (after each run's own)
-  std::string series;  // a directory for each run's per-step tip_dx, wave_right, p_right (CSV)
+  std::string series;       // a directory for each run's per-step tip_dx, wave_right, p_right (CSV)
   std::string checkpoints;  // a directory for each run's checkpoint (resumed when found)
   std::string command;
 };
@@ -462,14 +462,15 @@ void dambreak_study(const Options& o, const std::vector<double>& l0s) {
   std::ostringstream s;
   s << header(short_run,
               "VALIDATION.md 2: scenes/dam_break.json, the front z/L against t* = t sqrt(2 g / L) "
-              "(L = " + fmt("%g", L) +
+              "(L = " +
+                  fmt("%g", L) +
                   " m). The criterion: within 6 % of the interFoam VOF front of the same column "
                   "released at once (tests/data/dam_break_vof_instant_release.csv) up to t* = 2.5; "
                   "the Koshizuka-Oka experiment (released by lifting a gate) is shown beside it. "
                   "Largest = the largest difference from the VOF front over its " +
-                  std::to_string(std::count_if(vof.begin(), vof.end(), [&](const auto& r) {
-                    return r.first > 0 && r.first <= t_star_max;
-                  })) +
+                  std::to_string(std::count_if(
+                      vof.begin(), vof.end(),
+                      [&](const auto& r) { return r.first > 0 && r.first <= t_star_max; })) +
                   " rows up to t* = 2.5; at each of the experiment's times the run's z/L with its "
                   "difference from the VOF front / from the experiment; speed = dZ/dt* over "
                   "t* = 1.5-2.5, the front's speed over sqrt(g H).",
@@ -506,15 +507,15 @@ void dambreak_study(const Options& o, const std::vector<double>& l0s) {
     for (const auto& p : against_vof.points)
       if (std::abs(p.error()) > std::abs(worst)) worst = p.error();
     speed_vof = against_vof.speed_ref;
-    const bool holds = r.failure.empty() && !against_vof.points.empty() &&
-                       std::abs(worst) <= tolerance;
-    s << "| " << names[k] << " | " << fmt("%+.1f", 100 * worst) << " | "
-      << (holds ? "yes" : "no") << " |";
+    const bool holds =
+        r.failure.empty() && !against_vof.points.empty() && std::abs(worst) <= tolerance;
+    s << "| " << names[k] << " | " << fmt("%+.1f", 100 * worst) << " | " << (holds ? "yes" : "no")
+      << " |";
     for (const auto& p : against_exp.points)
       s << " " << fmt("%.3f", p.z) << " (" << fmt("%+.1f", 100 * (p.z / vof_at(p.t_star) - 1))
         << " / " << fmt("%+.1f", 100 * p.error()) << " %) |";
-    s << " " << fmt("%.2f", against_vof.speed) << " | " << r.steps << " | "
-      << fmt("%.0f", r.wall_s) << " | " << status(r) << " |\n";
+    s << " " << fmt("%.2f", against_vof.speed) << " | " << r.steps << " | " << fmt("%.0f", r.wall_s)
+      << " | " << status(r) << " |\n";
     write(o, section, heading, s.str() + "\n(running)\n");
   });
   s << "\nThe VOF front's speed over the same span: " << fmt("%.2f", speed_vof)
@@ -566,9 +567,10 @@ int main(int argc, char** argv) {
                  "default one");
   app.add_option("--set", o.sets,
                  "KEY=VALUE scene overrides for every run, e.g. time.dt_max=2.5e-4");
-  app.add_option("--series", o.series,
-                 "write each run's per-step tip_dx, wave_right, p_right to DIR/RUN.csv (also at each "
-                 "progress line, so a stopped run keeps its samples)");
+  app.add_option(
+      "--series", o.series,
+      "write each run's per-step tip_dx, wave_right, p_right to DIR/RUN.csv (also at each "
+      "progress line, so a stopped run keeps its samples)");
   app.add_option("--checkpoint", o.checkpoints,
                  "save each run's state to DIR/RUN.ckpt at every progress line (5 min); a run "
                  "that finds its file resumes from it (bitwise; wall times then add both parts), "

@@ -6,9 +6,9 @@
 #include "canvas.h"
 
 #define GL_GLEXT_PROTOTYPES
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include <cmath>
 #include <cstddef>
@@ -18,9 +18,9 @@ namespace slosh::render {
 namespace {
 
 struct Vertex {
-  float x, y;            // pixels
-  float lx, ly;          // offset from the centre (line: across the line), pixels
-  float r_out, r_in;     // coverage is 1 for r_in <= |l| <= r_out
+  float x, y;         // pixels
+  float lx, ly;       // offset from the centre (line: across the line), pixels
+  float r_out, r_in;  // coverage is 1 for r_in <= |l| <= r_out
   float r, g, b, a;
 };
 
@@ -90,8 +90,7 @@ struct Canvas::Impl {
   std::vector<TextItem> texts;
   Color background;
 
-  Impl(int width, int height, const std::string& font_path)
-      : w(width), h(height), font(font_path) {
+  Impl(int width, int height, const std::string& font_path) : w(width), h(height), font(font_path) {
     if (w <= 0 || h <= 0) throw std::runtime_error("canvas size must be positive");
     ctx = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);
     if (!ctx) throw std::runtime_error("cannot create an OSMesa context");
@@ -167,9 +166,15 @@ Canvas::Canvas(int width, int height, const std::string& font_path)
     : impl_(std::make_unique<Impl>(width, height, font_path)) {}
 Canvas::~Canvas() = default;
 
-int Canvas::width() const { return impl_->w; }
-int Canvas::height() const { return impl_->h; }
-const Font& Canvas::font() const { return impl_->font; }
+int Canvas::width() const {
+  return impl_->w;
+}
+int Canvas::height() const {
+  return impl_->h;
+}
+const Font& Canvas::font() const {
+  return impl_->font;
+}
 
 void Canvas::begin(Color background) {
   impl_->verts.clear();

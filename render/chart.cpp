@@ -41,7 +41,8 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
 }
 
 std::string format_tick(double value, double step) {
-  const int decimals = step > 0 ? std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9))) : 0;
+  const int decimals =
+      step > 0 ? std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9))) : 0;
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
   std::string s = buf;
@@ -72,8 +73,9 @@ void draw_chart(Canvas& canvas, const Chart& chart, Box box, float font_size) {
   const std::vector<double> yt =
       nice_ticks(lo, hi, std::clamp(static_cast<int>(ph / (2.6f * font_size)), 3, 10));
   const double ystep = yt.size() > 1 ? yt[1] - yt[0] : hi - lo;
-  const std::vector<double> xt = nice_ticks(
-      chart.x_min, chart.x_max, std::clamp(static_cast<int>((box.x1 - box.x0) / (6 * font_size)), 3, 12));
+  const std::vector<double> xt =
+      nice_ticks(chart.x_min, chart.x_max,
+                 std::clamp(static_cast<int>((box.x1 - box.x0) / (6 * font_size)), 3, 12));
   const double xstep = xt.size() > 1 ? xt[1] - xt[0] : chart.x_max - chart.x_min;
 
   // plot area: room for the title above, tick labels left and below
@@ -85,8 +87,12 @@ void draw_chart(Canvas& canvas, const Chart& chart, Box box, float font_size) {
   const float py1 = box.y1 - 2.4f * font_size;
   if (px1 <= px0 + 10 || py1 <= py0 + 10) return;
   const double xspan = chart.x_max > chart.x_min ? chart.x_max - chart.x_min : 1.0;
-  const auto X = [&](double x) { return static_cast<float>(px0 + (x - chart.x_min) / xspan * (px1 - px0)); };
-  const auto Y = [&](double y) { return static_cast<float>(py1 - (y - lo) / (hi - lo) * (py1 - py0)); };
+  const auto X = [&](double x) {
+    return static_cast<float>(px0 + (x - chart.x_min) / xspan * (px1 - px0));
+  };
+  const auto Y = [&](double y) {
+    return static_cast<float>(py1 - (y - lo) / (hi - lo) * (py1 - py0));
+  };
 
   canvas.rect(px0, py0, px1, py1, Color{1, 1, 1});
   for (double v : yt) {
@@ -97,7 +103,8 @@ void draw_chart(Canvas& canvas, const Chart& chart, Box box, float font_size) {
   for (double v : xt) {
     canvas.rect(X(v) - 0.5f, py0, X(v) + 0.5f, py1, kGrid);
     canvas.rect(X(v) - 0.75f, py1, X(v) + 0.75f, py1 + 0.3f * font_size, kAxis);
-    canvas.text(X(v), py1 + 1.25f * font_size, format_tick(v, xstep), font_size, kText, Align::Center);
+    canvas.text(X(v), py1 + 1.25f * font_size, format_tick(v, xstep), font_size, kText,
+                Align::Center);
   }
   canvas.text(px1, box.y1 - 0.1f * font_size, chart.x_label, font_size, kText, Align::Right);
   std::string title = chart.title;
@@ -110,7 +117,8 @@ void draw_chart(Canvas& canvas, const Chart& chart, Box box, float font_size) {
   for (auto it = chart.series.rbegin(); it != chart.series.rend(); ++it) {
     const ChartSeries& s = *it;
     if (!s.x || !s.y) continue;
-    const Color faded{1 - 0.3f * (1 - s.color.r), 1 - 0.3f * (1 - s.color.g), 1 - 0.3f * (1 - s.color.b)};
+    const Color faded{1 - 0.3f * (1 - s.color.r), 1 - 0.3f * (1 - s.color.g),
+                      1 - 0.3f * (1 - s.color.b)};
     std::vector<Point> run;
     bool run_faded = false;
     const auto flush = [&]() {
@@ -138,8 +146,8 @@ void draw_chart(Canvas& canvas, const Chart& chart, Box box, float font_size) {
     if (chart.series.size() > 1) {
       const float w = font.measure(s.label, font_size);
       canvas.text(legend_x, py0 + 1.15f * font_size, s.label, font_size, s.color, Align::Right);
-      canvas.rect(legend_x - w - 1.6f * font_size, py0 + 0.7f * font_size, legend_x - w - 0.4f * font_size,
-                  py0 + 0.7f * font_size + lw, s.color);
+      canvas.rect(legend_x - w - 1.6f * font_size, py0 + 0.7f * font_size,
+                  legend_x - w - 0.4f * font_size, py0 + 0.7f * font_size + lw, s.color);
       legend_x -= w + 2.4f * font_size;
     }
   }

@@ -23,7 +23,7 @@ struct Chart {
   std::string x_label = "t (s)";
   std::vector<ChartSeries> series;
   double x_min = 0, x_max = 1;
-  std::optional<double> cursor;  // x of the current frame: a vertical line, later data faded
+  std::optional<double> cursor;        // x of the current frame: a vertical line, later data faded
   std::optional<double> y_min, y_max;  // default: the data range, padded, always including 0
 };
 

@@ -1,6 +1,6 @@
 // Colour maps and the scalar -> colour mapping that frames and colour bars share: viridis and
-// inferno (perceptually uniform, dark at the low end) and ColorBrewer's YlOrRd (light yellow to dark
-// red, never black: the baffle's stress stays readable where it is small).
+// inferno (perceptually uniform, dark at the low end) and ColorBrewer's YlOrRd (light yellow to
+// dark red, never black: the baffle's stress stays readable where it is small).
 #pragma once
 
 namespace slosh::render {

@@ -11,10 +11,10 @@ namespace slosh::render {
 namespace fs = std::filesystem;
 
 Color run_color(std::size_t i) {
-  static const Color colors[] = {{0.12f, 0.47f, 0.71f}, {0.85f, 0.37f, 0.01f}, {0.17f, 0.63f, 0.17f},
-                                 {0.84f, 0.15f, 0.16f}, {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f},
-                                 {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f}, {0.74f, 0.74f, 0.13f},
-                                 {0.09f, 0.75f, 0.81f}};
+  static const Color colors[] = {
+      {0.12f, 0.47f, 0.71f}, {0.85f, 0.37f, 0.01f}, {0.17f, 0.63f, 0.17f}, {0.84f, 0.15f, 0.16f},
+      {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f},
+      {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}};
   return colors[i % (sizeof colors / sizeof colors[0])];
 }
 
@@ -24,7 +24,8 @@ void draw_plot(Canvas& canvas, const std::string& path, const std::string& headi
   const float s = canvas.height() / 600.f;
   canvas.begin(Color{1, 1, 1});
   canvas.text(20 * s, 36 * s, heading, 26 * s, Color{0.08f, 0.08f, 0.08f});
-  draw_chart(canvas, chart, {16 * s, 56 * s, canvas.width() - 16 * s, canvas.height() - 10 * s}, 20 * s);
+  draw_chart(canvas, chart, {16 * s, 56 * s, canvas.width() - 16 * s, canvas.height() - 10 * s},
+             20 * s);
   write_png(path, canvas.finish());
 }
 
@@ -40,8 +41,9 @@ std::pair<double, double> x_range(const std::vector<const std::vector<double>*>&
 }  // namespace
 
 std::vector<std::string> write_overlay_plots(const std::vector<LabeledProbes>& runs,
-                                             const std::string& plots_dir, const std::string& heading,
-                                             int width, int height, const std::string& font_path) {
+                                             const std::string& plots_dir,
+                                             const std::string& heading, int width, int height,
+                                             const std::string& font_path) {
   struct Spec {
     const char* file;
     const char* column;
@@ -66,7 +68,8 @@ std::vector<std::string> write_overlay_plots(const std::vector<LabeledProbes>& r
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const ProbeTable* p = runs[i].probes;
       if (!p || !p->column("t") || !p->has_values(spec.column)) continue;
-      c.series.push_back({runs[i].label, p->column("t"), p->column(spec.column), spec.scale, run_color(i)});
+      c.series.push_back(
+          {runs[i].label, p->column("t"), p->column(spec.column), spec.scale, run_color(i)});
       xs.push_back(p->column("t"));
     }
     if (c.series.empty()) continue;
@@ -79,9 +82,9 @@ std::vector<std::string> write_overlay_plots(const std::vector<LabeledProbes>& r
 }
 
 void write_line_plot(const std::string& path, const std::string& heading, const std::string& title,
-                     const std::string& unit,
-                     const std::string& x_label, const std::vector<PlotLine>& lines, int width,
-                     int height, const std::string& font_path) {
+                     const std::string& unit, const std::string& x_label,
+                     const std::vector<PlotLine>& lines, int width, int height,
+                     const std::string& font_path) {
   Canvas canvas(width, height, font_path);
   Chart c;
   c.title = title;

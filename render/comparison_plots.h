@@ -14,7 +14,7 @@ namespace slosh::render {
 Color run_color(std::size_t i);
 
 struct LabeledProbes {
-  std::string label;               // the legend entry
+  std::string label;  // the legend entry
   const ProbeTable* probes = nullptr;
 };
 
@@ -22,8 +22,9 @@ struct LabeledProbes {
 // each where at least one run has the column; one line per run that has it, in run_color(i).
 // Returns the files written.
 std::vector<std::string> write_overlay_plots(const std::vector<LabeledProbes>& runs,
-                                             const std::string& plots_dir, const std::string& heading,
-                                             int width = 1200, int height = 600,
+                                             const std::string& plots_dir,
+                                             const std::string& heading, int width = 1200,
+                                             int height = 600,
                                              const std::string& font_path = kDefaultFontPath);
 
 struct PlotLine {
@@ -34,8 +35,8 @@ struct PlotLine {
 // One chart: heading on top, lines[i] in run_color(i), "title (unit)" over the axes, x_label
 // under them.
 void write_line_plot(const std::string& path, const std::string& heading, const std::string& title,
-                     const std::string& unit,
-                     const std::string& x_label, const std::vector<PlotLine>& lines, int width = 1200,
-                     int height = 600, const std::string& font_path = kDefaultFontPath);
+                     const std::string& unit, const std::string& x_label,
+                     const std::vector<PlotLine>& lines, int width = 1200, int height = 600,
+                     const std::string& font_path = kDefaultFontPath);
 
 }  // namespace slosh::render

@@ -68,8 +68,7 @@ struct Font::Impl {
     if (it != cache.end()) return it->second;
     Glyph g;
     const float s = scale(size);
-    unsigned char* bitmap =
-        stbtt_GetCodepointBitmap(&info, s, s, cp, &g.w, &g.h, &g.xoff, &g.yoff);
+    unsigned char* bitmap = stbtt_GetCodepointBitmap(&info, s, s, cp, &g.w, &g.h, &g.xoff, &g.yoff);
     if (bitmap) {
       g.alpha.assign(bitmap, bitmap + static_cast<std::size_t>(g.w) * g.h);
       stbtt_FreeBitmap(bitmap, nullptr);
@@ -82,9 +81,8 @@ Font::Font(const std::string& ttf_path) : impl_(std::make_unique<Impl>()) {
   std::ifstream in(ttf_path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read font " + ttf_path);
   impl_->data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  if (impl_->data.empty() ||
-      !stbtt_InitFont(&impl_->info, impl_->data.data(),
-                      stbtt_GetFontOffsetForIndex(impl_->data.data(), 0)))
+  if (impl_->data.empty() || !stbtt_InitFont(&impl_->info, impl_->data.data(),
+                                             stbtt_GetFontOffsetForIndex(impl_->data.data(), 0)))
     throw std::runtime_error("cannot parse font " + ttf_path);
 }
 
@@ -98,7 +96,8 @@ float Font::measure(const std::string& text, float size) const {
     int adv = 0, lsb = 0;
     stbtt_GetCodepointHMetrics(&impl_->info, cps[i], &adv, &lsb);
     w += adv * s;
-    if (i + 1 < cps.size()) w += s * stbtt_GetCodepointKernAdvance(&impl_->info, cps[i], cps[i + 1]);
+    if (i + 1 < cps.size())
+      w += s * stbtt_GetCodepointKernAdvance(&impl_->info, cps[i], cps[i + 1]);
   }
   return w;
 }
@@ -126,13 +125,15 @@ void Font::draw(Image& image, float x, float y, const std::string& text, float s
         const float a = g.alpha[static_cast<std::size_t>(row) * g.w + c] / 255.f;
         if (a <= 0) continue;
         std::uint8_t* p = image.rgba.data() + (static_cast<std::size_t>(py) * image.width + px) * 4;
-        for (int k = 0; k < 3; ++k) p[k] = static_cast<std::uint8_t>(p[k] + a * (col[k] - p[k]) + 0.5f);
+        for (int k = 0; k < 3; ++k)
+          p[k] = static_cast<std::uint8_t>(p[k] + a * (col[k] - p[k]) + 0.5f);
       }
     }
     int adv = 0, lsb = 0;
     stbtt_GetCodepointHMetrics(&impl_->info, cps[i], &adv, &lsb);
     pen += adv * s;
-    if (i + 1 < cps.size()) pen += s * stbtt_GetCodepointKernAdvance(&impl_->info, cps[i], cps[i + 1]);
+    if (i + 1 < cps.size())
+      pen += s * stbtt_GetCodepointKernAdvance(&impl_->info, cps[i], cps[i + 1]);
   }
 }
 

@@ -53,16 +53,18 @@ bool parse_view_frame(const std::string& s, ViewFrame& out) {
 const char* to_string(Field f) {
   return f == Field::Pressure ? "pressure" : f == Field::Stress ? "stress" : "speed";
 }
-const char* to_string(ViewFrame f) { return f == ViewFrame::Lab ? "lab" : "tank"; }
+const char* to_string(ViewFrame f) {
+  return f == ViewFrame::Lab ? "lab" : "tank";
+}
 
 struct FrameRenderer::Impl {
   RenderSettings set;
   Palette pal;
   Canvas canvas;
-  float s;                        // text and line scale, 1 at 720 px height
-  Box view, panel, strip;         // layout boxes, pixels
-  double scale = 1;               // pixels per metre
-  double wcx = 0, wcy = 0;        // world point at the view centre (lab frame coordinates)
+  float s;                  // text and line scale, 1 at 720 px height
+  Box view, panel, strip;   // layout boxes, pixels
+  double scale = 1;         // pixels per metre
+  double wcx = 0, wcy = 0;  // world point at the view centre (lab frame coordinates)
 
   explicit Impl(const RenderSettings& settings)
       : set(settings), canvas(settings.width, settings.height, settings.font_path) {
@@ -118,8 +120,12 @@ struct FrameRenderer::Impl {
     const Eigen::Vector2d o = lab(0, 0), ex = lab(1, 0) - o, ey = lab(0, 1) - o;
     const double cx = 0.5 * (view.x0 + view.x1), cy = 0.5 * (view.y0 + view.y1);
     // screen y points down
-    return {scale * ex.x(), scale * ey.x(), -scale * ex.y(), -scale * ey.y(),
-            cx + (o.x() - wcx) * scale, cy - (o.y() - wcy) * scale};
+    return {scale * ex.x(),
+            scale * ey.x(),
+            -scale * ex.y(),
+            -scale * ey.y(),
+            cx + (o.x() - wcx) * scale,
+            cy - (o.y() - wcy) * scale};
   }
   Point to_pixel(double x, double y, double roll_deg) const { return xform(roll_deg)(x, y); }
 
@@ -159,7 +165,8 @@ struct FrameRenderer::Impl {
       }
     }
     for (Eigen::Index i = 0; i < n; ++i) {
-      if (st.broken.size() != n || st.broken[i] <= 0 || st.kind[static_cast<std::size_t>(i)] == Kind::Dummy)
+      if (st.broken.size() != n || st.broken[i] <= 0 ||
+          st.kind[static_cast<std::size_t>(i)] == Kind::Dummy)
         continue;
       const Point p = pixel(st.x(0, i), st.x(1, i));
       const float r = static_cast<float>(0.5 * st.spacing[i] * scale);
@@ -178,7 +185,8 @@ struct FrameRenderer::Impl {
     const double m = margin();
     const Point pivot = pixel(0.5 * W, 0), apex = pixel(0.5 * W, -0.45 * m);
     canvas.line(pivot, apex, std::max(1.0f, 1.5f * s), pal.tank_outline);
-    canvas.triangle(apex, pixel(0.5 * W - 0.4 * m, -m), pixel(0.5 * W + 0.4 * m, -m), pal.tank_outline);
+    canvas.triangle(apex, pixel(0.5 * W - 0.4 * m, -m), pixel(0.5 * W + 0.4 * m, -m),
+                    pal.tank_outline);
   }
 
   // A horizontal bar of a round length at the bottom left of the view, with end ticks and its
@@ -220,8 +228,10 @@ struct FrameRenderer::Impl {
     const Color col{0.3f, 0.3f, 0.3f};
     canvas.line(tail, tip, 3 * s, col);
     const float hx = -dy, hy = dx;  // across the arrow
-    canvas.line(tip, {tip.x - dx * 12 * s + hx * 7 * s, tip.y - dy * 12 * s + hy * 7 * s}, 3 * s, col);
-    canvas.line(tip, {tip.x - dx * 12 * s - hx * 7 * s, tip.y - dy * 12 * s - hy * 7 * s}, 3 * s, col);
+    canvas.line(tip, {tip.x - dx * 12 * s + hx * 7 * s, tip.y - dy * 12 * s + hy * 7 * s}, 3 * s,
+                col);
+    canvas.line(tip, {tip.x - dx * 12 * s - hx * 7 * s, tip.y - dy * 12 * s - hy * 7 * s}, 3 * s,
+                col);
     canvas.text(c.x + 14 * s, c.y - 8 * s, "g", 20 * s, col);
   }
 
@@ -270,7 +280,8 @@ struct FrameRenderer::Impl {
       return f < 0.01 ? std::string("<1 %") : fmt("%.0f %%", 100 * f);
     };
     const Color note{0.35f, 0.35f, 0.35f};
-    if (above > 0) canvas.text(bx1 + 9 * s, ty0 + 0.3f * fs, share(above) + " above", 0.85f * fs, note);
+    if (above > 0)
+      canvas.text(bx1 + 9 * s, ty0 + 0.3f * fs, share(above) + " above", 0.85f * fs, note);
     if (below > 0 && low_end)
       canvas.text(bx1 + 9 * s, ty1 + 0.3f * fs, share(below) + " below", 0.85f * fs, note);
   }
@@ -318,13 +329,14 @@ struct FrameRenderer::Impl {
       color_bar({area.x0, area.y0, area.x1, mid - 6 * s}, "fluid pressure", kFluidMap,
                 set.pressure_range, pu.unit, pu.divisor, pb.above, pb.below);
       color_bar({area.x0, mid + 6 * s, area.x1, area.y1}, "baffle stress", kStressMap,
-                set.stress_range, std::string(su.unit) + ", von Mises", su.divisor, sb.above, sb.below);
-    } else if (set.field == Field::Pressure) {
-      color_bar(area, "fluid pressure", kFluidMap, set.pressure_range, pu.unit, pu.divisor, pb.above,
-                pb.below);
-    } else if (set.field == Field::Stress) {
-      color_bar(area, "von Mises stress", kStressMap, set.stress_range, su.unit, su.divisor, sb.above,
+                set.stress_range, std::string(su.unit) + ", von Mises", su.divisor, sb.above,
                 sb.below);
+    } else if (set.field == Field::Pressure) {
+      color_bar(area, "fluid pressure", kFluidMap, set.pressure_range, pu.unit, pu.divisor,
+                pb.above, pb.below);
+    } else if (set.field == Field::Stress) {
+      color_bar(area, "von Mises stress", kStressMap, set.stress_range, su.unit, su.divisor,
+                sb.above, sb.below);
     } else {
       const Beyond vb = beyond(st, +moving, speed, set.speed_range);
       color_bar(area, "speed", kFluidMap, set.speed_range, "m/s", 1.0, vb.above, vb.below);
@@ -341,8 +353,10 @@ struct FrameRenderer::Impl {
     canvas.text(14 * s, 40 * s, set.scene_name, 30 * s, pal.text);
     canvas.text(W - 14 * s, 40 * s, "roll = " + fmt("%+.2f", snap.roll_deg) + "\u00b0", 28 * s,
                 pal.text, Align::Right);
-    canvas.text(W - 250 * s, 40 * s, "t = " + fmt("%.3f", snap.t) + " s", 28 * s, pal.text, Align::Right);
-    const std::string view_note = std::string(to_string(set.frame)) + " frame, colour: " + to_string(set.field);
+    canvas.text(W - 250 * s, 40 * s, "t = " + fmt("%.3f", snap.t) + " s", 28 * s, pal.text,
+                Align::Right);
+    const std::string view_note =
+        std::string(to_string(set.frame)) + " frame, colour: " + to_string(set.field);
     canvas.text(view.x0 + 4 * s, view.y1 - 4 * s, view_note, 16 * s, Color{0.35f, 0.35f, 0.35f});
     canvas.rect(0, header_line(), W, header_line() + std::max(1.0f, s), Color{0.8f, 0.8f, 0.8f});
   }
@@ -383,7 +397,8 @@ struct FrameRenderer::Impl {
     ProbeTable so_far;
     so_far.names = probes.names;
     for (const std::vector<double>& c : probes.columns)
-      so_far.columns.emplace_back(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(std::min(rows, c.size())));
+      so_far.columns.emplace_back(
+          c.begin(), c.begin() + static_cast<std::ptrdiff_t>(std::min(rows, c.size())));
     const std::vector<double>* t = so_far.column("t");
     double t1 = set.t_end;
     if (!(t1 > 0))  // no time.end given: the last row of the table
@@ -401,7 +416,8 @@ struct FrameRenderer::Impl {
       if (y) std::tie(c.y_min, c.y_max) = strip_range({y}, 1000.0);
       return c;
     };
-    const Chart wave = chart("wave height at the right wall", "wave_right", Color{0.05f, 0.35f, 0.65f});
+    const Chart wave =
+        chart("wave height at the right wall", "wave_right", Color{0.05f, 0.35f, 0.65f});
     // left panel: the baffle tip, or a dam break's front; without either the wave takes the strip
     Chart left;
     if (so_far.has_values("tip_dx")) {
@@ -418,14 +434,16 @@ struct FrameRenderer::Impl {
   }
 };
 
-FrameRenderer::FrameRenderer(const RenderSettings& settings) : impl_(std::make_unique<Impl>(settings)) {}
+FrameRenderer::FrameRenderer(const RenderSettings& settings)
+    : impl_(std::make_unique<Impl>(settings)) {}
 FrameRenderer::~FrameRenderer() = default;
 
 const Image& FrameRenderer::render(const Snapshot& snap, const ProbeTable* probes) {
   Impl& m = *impl_;
   m.canvas.begin(m.pal.background);
   m.draw_particles(snap);
-  m.draw_tank(snap.roll_deg, m.set.max_roll_deg != 0 || snap.roll_deg != 0);  // no pivot for a still tank
+  m.draw_tank(snap.roll_deg,
+              m.set.max_roll_deg != 0 || snap.roll_deg != 0);  // no pivot for a still tank
   m.draw_gravity(snap.roll_deg);
   m.draw_scale_bar();
   m.draw_header(snap);
@@ -434,10 +452,20 @@ const Image& FrameRenderer::render(const Snapshot& snap, const ProbeTable* probe
   return m.canvas.finish();
 }
 
-Point FrameRenderer::to_pixel(double x, double y, double roll_deg) const { return impl_->to_pixel(x, y, roll_deg); }
-double FrameRenderer::scale() const { return impl_->scale; }
-double FrameRenderer::scale_bar_length() const { return impl_->scale_bar_length(); }
-std::string FrameRenderer::scale_bar_label() const { return impl_->scale_bar_label(); }
-const Palette& FrameRenderer::palette() const { return impl_->pal; }
+Point FrameRenderer::to_pixel(double x, double y, double roll_deg) const {
+  return impl_->to_pixel(x, y, roll_deg);
+}
+double FrameRenderer::scale() const {
+  return impl_->scale;
+}
+double FrameRenderer::scale_bar_length() const {
+  return impl_->scale_bar_length();
+}
+std::string FrameRenderer::scale_bar_label() const {
+  return impl_->scale_bar_label();
+}
+const Palette& FrameRenderer::palette() const {
+  return impl_->pal;
+}
 
 }  // namespace slosh::render

@@ -19,7 +19,7 @@ namespace {
 
 struct PanelData {
   std::vector<std::pair<double, std::string>> series;  // (time, .vtp path)
-  std::vector<double> times;  // the snapshots' times, s
+  std::vector<double> times;                           // the snapshots' times, s
   ProbeTable probes;
   bool have_probes = false;
   std::unique_ptr<FrameRenderer> renderer;
@@ -49,8 +49,9 @@ int pick_snapshot(const std::vector<double>& times, double t, double half) {
   return pick;
 }
 
-GridVideoResult render_grid_video(const std::vector<GridPanel>& panels, const RenderSettings& settings,
-                                  const std::string& out_dir, const GridVideoOptions& options) {
+GridVideoResult render_grid_video(const std::vector<GridPanel>& panels,
+                                  const RenderSettings& settings, const std::string& out_dir,
+                                  const GridVideoOptions& options) {
   GridVideoResult result;
   const auto fail = [&](int code, std::string message) {
     result.code = code;
@@ -105,13 +106,13 @@ GridVideoResult render_grid_video(const std::vector<GridPanel>& panels, const Re
     grid.width = result.width;
     grid.height = result.height;
     grid.rgba.assign(static_cast<std::size_t>(grid.width) * grid.height * 4, 255);
-      // half the frame interval of the clock: a snapshot that much late still counts for the frame
+    // half the frame interval of the clock: a snapshot that much late still counts for the frame
     const double half = clock.size() > 1 ? 0.5 * (clock[1] - clock[0]) : 0.0;
     for (PanelData& p : data) {
       p.times.clear();
       for (const auto& entry : p.series) p.times.push_back(entry.first);
     }
-  for (std::size_t k = 0; k < clock.size(); ++k) {
+    for (std::size_t k = 0; k < clock.size(); ++k) {
       for (std::size_t i = 0; i < panels.size(); ++i) {
         PanelData& p = data[i];
         const int pick = pick_snapshot(p.times, clock[k], half);
@@ -120,7 +121,8 @@ GridVideoResult render_grid_video(const std::vector<GridPanel>& panels, const Re
         const Snapshot snap = read_vtp(p.series[static_cast<std::size_t>(pick)].second);
         const Image& image = p.renderer->render(snap, p.have_probes ? &p.probes : nullptr);
         p.shown = pick;
-        const int col = static_cast<int>(i) % result.columns, row = static_cast<int>(i) / result.columns;
+        const int col = static_cast<int>(i) % result.columns,
+                  row = static_cast<int>(i) / result.columns;
         blit(grid, image, col * options.panel_width, row * options.panel_height);
       }
       char name[32];

@@ -1,6 +1,7 @@
 // The comparison video of several runs: one panel per run directory, drawn from its snapshots,
 // laid out in a grid, on one clock (each panel shows its latest snapshot up to half a frame
-// interval past the frame's time) and with one colour scale (the settings are shared; only each panel's title differs).
+// interval past the frame's time) and with one colour scale (the settings are shared; only each
+// panel's title differs).
 #pragma once
 
 #include <string>
@@ -38,7 +39,8 @@ void grid_shape(int n, int& columns, int& rows);
 
 // Writes out_dir/frames/frame_%06d.png and out_dir/video.mp4. settings gives the field, view and
 // ranges of every panel (width, height and scene_name are set per panel).
-GridVideoResult render_grid_video(const std::vector<GridPanel>& panels, const RenderSettings& settings,
-                                  const std::string& out_dir, const GridVideoOptions& options = {});
+GridVideoResult render_grid_video(const std::vector<GridPanel>& panels,
+                                  const RenderSettings& settings, const std::string& out_dir,
+                                  const GridVideoOptions& options = {});
 
 }  // namespace slosh::render

@@ -28,8 +28,8 @@ void chunk(std::vector<std::uint8_t>& out, const char* type, const std::uint8_t*
   const std::size_t at = out.size();
   out.insert(out.end(), type, type + 4);
   out.insert(out.end(), data, data + size);
-  put32(out, static_cast<std::uint32_t>(
-                 crc32(0, out.data() + at, static_cast<uInt>(out.size() - at))));
+  put32(out,
+        static_cast<std::uint32_t>(crc32(0, out.data() + at, static_cast<uInt>(out.size() - at))));
 }
 
 }  // namespace

@@ -42,11 +42,30 @@ std::vector<std::string> write_probe_plots(const ProbeTable& probes, const std::
   const float s = height / 600.f;
   const Color blue{0.05f, 0.35f, 0.65f}, orange{0.80f, 0.35f, 0.05f}, green{0.10f, 0.55f, 0.25f};
   const std::vector<PlotSpec> specs = {
-      {"tip.png", "baffle tip", "baffle tip displacement", "mm", 1000.0, {{"tip_dx", orange}, {"tip_dy", blue}}},
-      {"wave.png", "wave height", "free-surface elevation at the walls", "mm", 1000.0,
+      {"tip.png",
+       "baffle tip",
+       "baffle tip displacement",
+       "mm",
+       1000.0,
+       {{"tip_dx", orange}, {"tip_dy", blue}}},
+      {"wave.png",
+       "wave height",
+       "free-surface elevation at the walls",
+       "mm",
+       1000.0,
        {{"wave_right", blue}, {"wave_left", green}}},
-      {"pressure.png", "wall pressure", "right-wall pressure sensor p_right", "Pa", 1.0, {{"p_right", blue}}},
-      {"front.png", "surge front", "dam-break front position front_x", "mm", 1000.0, {{"front_x", blue}}},
+      {"pressure.png",
+       "wall pressure",
+       "right-wall pressure sensor p_right",
+       "Pa",
+       1.0,
+       {{"p_right", blue}}},
+      {"front.png",
+       "surge front",
+       "dam-break front position front_x",
+       "mm",
+       1000.0,
+       {{"front_x", blue}}},
   };
   for (const PlotSpec& spec : specs) {
     Chart c;
@@ -55,10 +74,12 @@ std::vector<std::string> write_probe_plots(const ProbeTable& probes, const std::
     c.title = spec.title;
     c.y_label = spec.unit;
     for (const auto& [name, color] : spec.columns)
-      if (probes.has_values(name)) c.series.push_back({name, t, probes.column(name), spec.scale, color});
+      if (probes.has_values(name))
+        c.series.push_back({name, t, probes.column(name), spec.scale, color});
     if (c.series.empty()) continue;  // e.g. no solid: no tip plot
     canvas.begin(Color{1, 1, 1});
-    canvas.text(20 * s, 36 * s, scene_name + ": " + spec.heading, 26 * s, Color{0.08f, 0.08f, 0.08f});
+    canvas.text(20 * s, 36 * s, scene_name + ": " + spec.heading, 26 * s,
+                Color{0.08f, 0.08f, 0.08f});
     draw_chart(canvas, c, {16 * s, 56 * s, width - 16 * s, height - 10 * s}, 20 * s);
     const std::string path = plots_dir + "/" + spec.file;
     write_png(path, canvas.finish());
@@ -76,7 +97,8 @@ struct FrameWriter::Impl {
   std::future<void> writing;
 };
 
-FrameWriter::FrameWriter(const RenderSettings& settings) : impl_(std::make_unique<Impl>(settings)) {}
+FrameWriter::FrameWriter(const RenderSettings& settings)
+    : impl_(std::make_unique<Impl>(settings)) {}
 
 FrameWriter::~FrameWriter() {
   if (impl_->writing.valid()) impl_->writing.wait();
@@ -100,7 +122,8 @@ void FrameWriter::finish() {
 }
 
 int finish_run_render(const std::string& run_dir, const RenderSettings& settings,
-                      const ProbeTable* probes, const RunRenderOptions& options, std::string& message) {
+                      const ProbeTable* probes, const RunRenderOptions& options,
+                      std::string& message) {
   try {
     if (options.plots && probes)
       write_probe_plots(*probes, (fs::path(run_dir) / "plots").string(), settings.scene_name, 1200,
@@ -149,7 +172,8 @@ RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings 
       probes = read_probe_csv(csv.string());
       have_probes = probes.column("t") != nullptr;
     } else {
-      result.warnings.push_back("no " + csv.string() + ": frames without the probe strip, no plots");
+      result.warnings.push_back("no " + csv.string() +
+                                ": frames without the probe strip, no plots");
     }
   } catch (const std::exception& e) {
     result.warnings.push_back(std::string(e.what()) + ": frames without the probe strip");
@@ -183,7 +207,8 @@ RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings 
     return fail(2, e.what());
   }
   std::string message;
-  if (const int code = finish_run_render(run_dir, settings, have_probes ? &probes : nullptr, options, message))
+  if (const int code =
+          finish_run_render(run_dir, settings, have_probes ? &probes : nullptr, options, message))
     return fail(code, message);
   return result;
 }

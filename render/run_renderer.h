@@ -1,5 +1,6 @@
 // Renders a whole run directory: snapshots -> frames/frame_%06d.png, probes -> plots/*.png,
-// frames -> video.mp4 (and video.gif). The app fills RenderSettings from run.json and prints the messages.
+// frames -> video.mp4 (and video.gif). The app fills RenderSettings from run.json and prints the
+// messages.
 #pragma once
 
 #include <functional>
@@ -13,8 +14,8 @@
 namespace slosh::render {
 
 struct RunRenderResult {
-  int code = 0;  // 0 ok, 2 bad input (message names the file), 4 ffmpeg missing or failed
-  std::string message;                // the error, when code != 0
+  int code = 0;         // 0 ok, 2 bad input (message names the file), 4 ffmpeg missing or failed
+  std::string message;  // the error, when code != 0
   std::vector<std::string> warnings;  // e.g. no probes.csv: frames without the strip
   int frames = 0;                     // PNG frames written
 };
@@ -53,7 +54,8 @@ class FrameWriter {
 // given), video.mp4 and (options.gif) video.gif. Returns 0, or 4 with the message (ffmpeg), or 2
 // (a plot could not be written).
 int finish_run_render(const std::string& run_dir, const RenderSettings& settings,
-                      const ProbeTable* probes, const RunRenderOptions& options, std::string& message);
+                      const ProbeTable* probes, const RunRenderOptions& options,
+                      std::string& message);
 
 // Reads run_dir/snapshots/particles.pvd (+ its .vtp files) and run_dir/probes.csv (optional).
 // When settings.max_roll_deg is 0 it is taken from the probes' roll_deg column.
@@ -64,6 +66,7 @@ RunRenderResult render_run_directory(const std::string& run_dir, RenderSettings 
 // plots/pressure.png), width x height pixels each. Returns the files written.
 std::vector<std::string> write_probe_plots(const ProbeTable& probes, const std::string& plots_dir,
                                            const std::string& scene_name, int width = 1200,
-                                           int height = 600, const std::string& font_path = kDefaultFontPath);
+                                           int height = 600,
+                                           const std::string& font_path = kDefaultFontPath);
 
 }  // namespace slosh::render

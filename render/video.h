@@ -20,8 +20,8 @@ VideoResult encode_video(const std::string& run_dir, int fps, const std::string&
 
 // An animated GIF for slides, beside the video: ffmpeg's two-pass palette (palettegen, paletteuse).
 struct GifOptions {
-  int width = 640;   // pixels; frames narrower than this keep their width
-  double fps = 15;   // frames per second at most: every k-th frame, k = round(video fps / fps)
+  int width = 640;  // pixels; frames narrower than this keep their width
+  double fps = 15;  // frames per second at most: every k-th frame, k = round(video fps / fps)
 };
 // Every k-th frame (gif_frame_step) of run_dir/frames into run_dir/video.gif at fps / k frames per
 // second (GIF delays are whole centiseconds), looping; started like encode_video.

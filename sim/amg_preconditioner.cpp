@@ -13,7 +13,9 @@ constexpr int kParallelRows = 4096;
 // Dot products sum fixed chunks of this many rows, then the chunks in order.
 constexpr int kDotChunk = 1024;
 
-int block_count(int rows) { return std::clamp(rows / 1024, 1, 64); }
+int block_count(int rows) {
+  return std::clamp(rows / 1024, 1, 64);
+}
 
 double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   const int n = static_cast<int>(a.size());
@@ -306,8 +308,10 @@ void AmgPreconditioner::reset_finest(const CsrView& A, const std::vector<int>* p
     for (int r = 0; r < A.rows; ++r) {
       const int old = (*previous_row)[r];
       if (old >= 0) {
-        P.col.insert(P.col.end(), L.P.col.begin() + L.P.ptr[old], L.P.col.begin() + L.P.ptr[old + 1]);
-        P.val.insert(P.val.end(), L.P.val.begin() + L.P.ptr[old], L.P.val.begin() + L.P.ptr[old + 1]);
+        P.col.insert(P.col.end(), L.P.col.begin() + L.P.ptr[old],
+                     L.P.col.begin() + L.P.ptr[old + 1]);
+        P.val.insert(P.val.end(), L.P.val.begin() + L.P.ptr[old],
+                     L.P.val.begin() + L.P.ptr[old + 1]);
       }
       P.ptr[static_cast<std::size_t>(r) + 1] = static_cast<int>(P.col.size());
     }
@@ -322,7 +326,9 @@ void AmgPreconditioner::reset_finest(const CsrView& A, const std::vector<int>* p
 
 namespace {
 
-void put_csr(StateWriter& w, const CsrMatrix& M) { w(M.rows, M.cols, M.ptr, M.col, M.val); }
+void put_csr(StateWriter& w, const CsrMatrix& M) {
+  w(M.rows, M.cols, M.ptr, M.col, M.val);
+}
 
 void get_csr(StateReader& r, CsrMatrix& M, const char* what) {
   r(M.rows, M.cols, M.ptr, M.col, M.val);

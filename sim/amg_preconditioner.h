@@ -74,9 +74,9 @@ class AmgPreconditioner {
 
  private:
   struct Level {
-    CsrMatrix A;          // this level's matrix (the finest level's is the caller's)
-    CsrView view;         // A, or the caller's matrix on the finest level
-    CsrMatrix P, R;       // prolongator from the next coarser level, R = P^T
+    CsrMatrix A;     // this level's matrix (the finest level's is the caller's)
+    CsrView view;    // A, or the caller's matrix on the finest level
+    CsrMatrix P, R;  // prolongator from the next coarser level, R = P^T
     std::vector<double> inv_diag;
     std::vector<int> block;  // row offsets of the hybrid Gauss-Seidel blocks
     mutable Eigen::VectorXd x, b, r, x_old;

@@ -21,7 +21,8 @@ constexpr double kPi = 3.14159265358979323846;
 // Wendland C2 in 2D, support radius R (h = R/2, q = r/h in [0, 2]).
 struct Wendland {
   double R, h, alpha;
-  explicit Wendland(double support) : R(support), h(support / 2), alpha(7.0 / (4.0 * kPi * h * h)) {}
+  explicit Wendland(double support)
+      : R(support), h(support / 2), alpha(7.0 / (4.0 * kPi * h * h)) {}
   double w(double r) const {
     if (r >= R) return 0;
     const double q = r / h, a = 1 - q / 2;
@@ -40,8 +41,8 @@ Eigen::Matrix2d inverse_transpose(const Eigen::Matrix2d& F, double J) {
   return c / J;
 }
 
-constexpr double kMinJ = 0.05;            // guard against inverted / collapsed particles
-constexpr double kWeakIsotropy = 0.25;    // 4 det B / tr(B)^2 below this: weak particle
+constexpr double kMinJ = 0.05;          // guard against inverted / collapsed particles
+constexpr double kWeakIsotropy = 0.25;  // 4 det B / tr(B)^2 below this: weak particle
 constexpr int kMinBonds = 3;
 constexpr int kMinQuadraticBonds = 7;
 constexpr double kQuadraticRcond = 1e-3;  // smallest / largest eigenvalue of the moment matrix
@@ -84,19 +85,22 @@ ElasticSolid::ElasticSolid(const SolidDesc& desc, double spacing, const SolidOpt
   re_ = opt_.re_factor * std::sqrt(px * py);
   const double E = desc.youngs_modulus, nu = desc.poisson_ratio;
   lambda_ = E * nu / ((1 + nu) * (1 - 2 * nu));  // Eq. 15
-  mu_ = E / (2 * (1 + nu));                       // Eq. 16
+  mu_ = E / (2 * (1 + nu));                      // Eq. 16
 
   // lattice: free particles, then ghost layers outside each clamped side
   bool clamped[4] = {false, false, false, false};
   for (Side s : desc.clamp) clamped[static_cast<int>(s)] = true;
-  const bool cb = clamped[static_cast<int>(Side::Bottom)], ct = clamped[static_cast<int>(Side::Top)];
-  const bool cl = clamped[static_cast<int>(Side::Left)], cr = clamped[static_cast<int>(Side::Right)];
+  const bool cb = clamped[static_cast<int>(Side::Bottom)],
+             ct = clamped[static_cast<int>(Side::Top)];
+  const bool cl = clamped[static_cast<int>(Side::Left)],
+             cr = clamped[static_cast<int>(Side::Right)];
   const int layers = static_cast<int>(std::ceil(opt_.re_factor)) + 1;
   std::vector<Eigen::Vector2d> pos;
   pos.reserve(static_cast<std::size_t>((nx_ + 2 * layers) * (ny_ + 2 * layers)));
   const Eigen::Vector2d centre = (desc.rect.min + desc.rect.max) / 2;
   auto at = [&](int ix, int iy) {
-    return Eigen::Vector2d(centre.x() + (ix + 0.5 - 0.5 * nx_) * px, centre.y() + (iy + 0.5 - 0.5 * ny_) * py);
+    return Eigen::Vector2d(centre.x() + (ix + 0.5 - 0.5 * nx_) * px,
+                           centre.y() + (iy + 0.5 - 0.5 * ny_) * py);
   };
   for (int iy = 0; iy < ny_; ++iy)
     for (int ix = 0; ix < nx_; ++ix) pos.push_back(at(ix, iy));
@@ -127,15 +131,28 @@ ElasticSolid::ElasticSolid(const SolidDesc& desc, double spacing, const SolidOpt
   Side tip_side = Side::Top;
   if (!desc.clamp.empty()) {
     switch (desc.clamp.front()) {
-      case Side::Bottom: tip_side = Side::Top; break;
-      case Side::Top: tip_side = Side::Bottom; break;
-      case Side::Left: tip_side = Side::Right; break;
-      case Side::Right: tip_side = Side::Left; break;
+      case Side::Bottom:
+        tip_side = Side::Top;
+        break;
+      case Side::Top:
+        tip_side = Side::Bottom;
+        break;
+      case Side::Left:
+        tip_side = Side::Right;
+        break;
+      case Side::Right:
+        tip_side = Side::Left;
+        break;
     }
   }
   const Eigen::Vector2d c = (desc.rect.min + desc.rect.max) / 2;
   auto middle_pair = [](int n, int* a, int* b) {  // indices around the middle of 0..n-1
-    if (n % 2) { *a = *b = n / 2; } else { *a = n / 2 - 1; *b = n / 2; }
+    if (n % 2) {
+      *a = *b = n / 2;
+    } else {
+      *a = n / 2 - 1;
+      *b = n / 2;
+    }
   };
   int a = 0, b = 0;
   switch (tip_side) {
@@ -211,9 +228,11 @@ void ElasticSolid::build_mirror() {
   const Eigen::Index N = X_.cols();
   mir_.assign(col_.size(), -1);
   for (Eigen::Index i = 0; i < N; ++i) {
-    for (int k = row_[static_cast<std::size_t>(i)]; k < row_[static_cast<std::size_t>(i + 1)]; ++k) {
+    for (int k = row_[static_cast<std::size_t>(i)]; k < row_[static_cast<std::size_t>(i + 1)];
+         ++k) {
       const int j = col_[static_cast<std::size_t>(k)];
-      for (int m = row_[static_cast<std::size_t>(j)]; m < row_[static_cast<std::size_t>(j) + 1]; ++m)
+      for (int m = row_[static_cast<std::size_t>(j)]; m < row_[static_cast<std::size_t>(j) + 1];
+           ++m)
         if (col_[static_cast<std::size_t>(m)] == i) {
           mir_[static_cast<std::size_t>(k)] = m;
           break;
@@ -229,9 +248,12 @@ void ElasticSolid::update_correction() {
   const double h = re_ / opt_.re_factor;
   for (Eigen::Index i = 0; i < N; ++i) {
     const int b0 = row_[static_cast<std::size_t>(i)], b1 = row_[static_cast<std::size_t>(i + 1)];
-    auto bond_vec = [&](int k) { return Eigen::Vector2d(X_.col(col_[static_cast<std::size_t>(k)]) - X_.col(i)); };
+    auto bond_vec = [&](int k) {
+      return Eigen::Vector2d(X_.col(col_[static_cast<std::size_t>(k)]) - X_.col(i));
+    };
     auto grad = [&](int k) {
-      return Eigen::Vector2d(gw_[2 * static_cast<std::size_t>(k)], gw_[2 * static_cast<std::size_t>(k) + 1]);
+      return Eigen::Vector2d(gw_[2 * static_cast<std::size_t>(k)],
+                             gw_[2 * static_cast<std::size_t>(k) + 1]);
     };
     auto store = [&](int k, const Eigen::Vector2d& g) {
       gc_[2 * static_cast<std::size_t>(k)] = g.x();
@@ -246,7 +268,8 @@ void ElasticSolid::update_correction() {
     // crack explode
     const bool damaged = i < n_ && static_cast<std::size_t>(i) < broken_all_.size() &&
                          broken_all_[static_cast<std::size_t>(i)] > 0;
-    const bool weak = damaged || (b1 - b0) < kMinBonds || !(tr > 0) || 4 * det / (tr * tr) < kWeakIsotropy;
+    const bool weak =
+        damaged || (b1 - b0) < kMinBonds || !(tr > 0) || 4 * det / (tr * tr) < kWeakIsotropy;
     weak_[static_cast<std::size_t>(i)] = weak ? 1 : 0;
     if (weak) {
       L_[static_cast<std::size_t>(i)].setZero();
@@ -314,9 +337,12 @@ void ElasticSolid::update_correction() {
       const bool wj = weak_[static_cast<std::size_t>(j)] != 0 || (j >= n_ && anti);
       const double c0 = vol_ * vol_ * w_[sk] / (r0_[sk] * r0_[sk]);
       double ai = 0, aj = 0;
-      if (!wi && !wj) ai = aj = 0.5;
-      else if (!wi) ai = 1;
-      else if (!wj) aj = 1;
+      if (!wi && !wj)
+        ai = aj = 0.5;
+      else if (!wi)
+        ai = 1;
+      else if (!wj)
+        aj = 1;
       fa_[2 * sk] = ai;
       fa_[2 * sk + 1] = aj;
       hc_[sk] = (ai + aj > 0) ? hg * c0 : spring * c0;
@@ -334,7 +360,8 @@ Eigen::Matrix2d ElasticSolid::compute_F(Eigen::Index i) const {
   for (int k = b0; k < b1; ++k) {
     const int j = col_[static_cast<std::size_t>(k)];
     const double ux = x_(0, j) - xi, uy = x_(1, j) - yi;
-    const double gx = gc_[2 * static_cast<std::size_t>(k)], gy = gc_[2 * static_cast<std::size_t>(k) + 1];
+    const double gx = gc_[2 * static_cast<std::size_t>(k)],
+                 gy = gc_[2 * static_cast<std::size_t>(k) + 1];
     F(0, 0) += ux * gx;
     F(0, 1) += ux * gy;
     F(1, 0) += uy * gx;
@@ -364,7 +391,8 @@ void ElasticSolid::compute_stress(const Eigen::Matrix2Xd& x) const {
     for (int k = b0; k < b1; ++k) {
       const int j = col_[static_cast<std::size_t>(k)];
       const double ux = x(0, j) - xi, uy = x(1, j) - yi;
-      const double gx = gc_[2 * static_cast<std::size_t>(k)], gy = gc_[2 * static_cast<std::size_t>(k) + 1];
+      const double gx = gc_[2 * static_cast<std::size_t>(k)],
+                   gy = gc_[2 * static_cast<std::size_t>(k) + 1];
       f00 += ux * gx;
       f01 += ux * gy;
       f10 += uy * gx;
@@ -409,8 +437,10 @@ void ElasticSolid::accumulate_forces(const Eigen::Matrix2Xd& x, Eigen::Matrix2Xd
       const double ai = fa_[2 * sk], aj = fa_[2 * sk + 1];
       if (ai + aj > 0) {
         const Eigen::Matrix2d& Fj = F_[sj];
-        const double px = ai * (Fi(0, 0) * Xx + Fi(0, 1) * Xy) + aj * (Fj(0, 0) * Xx + Fj(0, 1) * Xy);
-        const double py = ai * (Fi(1, 0) * Xx + Fi(1, 1) * Xy) + aj * (Fj(1, 0) * Xx + Fj(1, 1) * Xy);
+        const double px =
+            ai * (Fi(0, 0) * Xx + Fi(0, 1) * Xy) + aj * (Fj(0, 0) * Xx + Fj(0, 1) * Xy);
+        const double py =
+            ai * (Fi(1, 0) * Xx + Fi(1, 1) * Xy) + aj * (Fj(1, 0) * Xx + Fj(1, 1) * Xy);
         fx += c * (ux - px);
         fy += c * (uy - py);
       } else {
@@ -573,7 +603,9 @@ double ElasticSolid::max_bond_strain() const {
   return m;
 }
 
-long ElasticSolid::intact_bonds() const { return static_cast<long>(col_.size() / 2); }
+long ElasticSolid::intact_bonds() const {
+  return static_cast<long>(col_.size() / 2);
+}
 
 int ElasticSolid::update_bonds() {
   if (!desc_.break_strain) return 0;
@@ -634,7 +666,8 @@ int ElasticSolid::update_bonds() {
 }
 
 void ElasticSolid::set_positions(const Eigen::Matrix2Xd& x) {
-  if (x.cols() != n_) throw std::invalid_argument("ElasticSolid::set_positions: 2 x size() expected");
+  if (x.cols() != n_)
+    throw std::invalid_argument("ElasticSolid::set_positions: 2 x size() expected");
   x_.leftCols(n_) = x;
   has_acc_ = false;
   update_ghosts();
@@ -650,7 +683,8 @@ void ElasticSolid::update_ghosts() {
 }
 
 void ElasticSolid::set_velocities(const Eigen::Matrix2Xd& v) {
-  if (v.cols() != n_) throw std::invalid_argument("ElasticSolid::set_velocities: 2 x size() expected");
+  if (v.cols() != n_)
+    throw std::invalid_argument("ElasticSolid::set_velocities: 2 x size() expected");
   v_.leftCols(n_) = v;
   has_acc_ = false;
 }
@@ -664,11 +698,17 @@ void ElasticSolid::transform_rigidly(const Eigen::Matrix2d& R, const Eigen::Vect
   update_ghosts();
 }
 
-double ElasticSolid::wave_speed() const { return std::sqrt((lambda_ + 2 * mu_) / desc_.density); }
+double ElasticSolid::wave_speed() const {
+  return std::sqrt((lambda_ + 2 * mu_) / desc_.density);
+}
 
-double ElasticSolid::stable_dt() const { return opt_.cfl * std::min(dx_, dy_) / wave_speed(); }
+double ElasticSolid::stable_dt() const {
+  return opt_.cfl * std::min(dx_, dy_) / wave_speed();
+}
 
-Eigen::Matrix2d ElasticSolid::deformation_gradient(Eigen::Index i) const { return compute_F(i); }
+Eigen::Matrix2d ElasticSolid::deformation_gradient(Eigen::Index i) const {
+  return compute_F(i);
+}
 
 Eigen::Matrix3d ElasticSolid::cauchy_stress(Eigen::Index i) const {
   Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
@@ -769,12 +809,13 @@ void ElasticSolid::state_fields(Self& self, Archive& a) {
   a(self.opt_, self.x_, self.v_, self.row_, self.col_, self.gw_, self.gc_, self.mir_, self.gm_,
     self.xr_, self.hc_, self.fa_, self.sumg_, self.w_, self.r0_, self.ls_, self.weak_, self.L_,
     self.clamp_R_, self.clamp_t_, self.broken_all_, self.broken_free_, self.broken_total_,
-    self.flag_, self.wall_contacts_, self.piece_contacts_, self.an_, self.has_acc_,
-    self.counts_);
+    self.flag_, self.wall_contacts_, self.piece_contacts_, self.an_, self.has_acc_, self.counts_);
   a(self.walls_.enabled, self.walls_.lo, self.walls_.hi, self.walls_.gap, self.walls_.restitution);
 }
 
-void ElasticSolid::save_state(StateWriter& w) const { state_fields(*this, w); }
+void ElasticSolid::save_state(StateWriter& w) const {
+  state_fields(*this, w);
+}
 void ElasticSolid::load_state(StateReader& r) {
   state_fields(*this, r);
   pattern_.reset();

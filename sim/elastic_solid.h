@@ -1,6 +1,6 @@
 // Elastic solid of particles (the baffle), standalone: total-Lagrangian SPH with corrected kernel
-// gradients, plane strain, implicit steps or explicit sub-steps, bond breaking. SI units, tank frame, 2D (forces
-// and masses per metre of depth).
+// gradients, plane strain, implicit steps or explicit sub-steps, bond breaking. SI units, tank
+// frame, 2D (forces and masses per metre of depth).
 //
 // Model (objective; replaces the paper's pairwise Eqs. 17-22, whose shear term Eq. 18 uses the raw
 // relative displacement u_ij and so is not rotation invariant):
@@ -27,10 +27,11 @@
 //   Time (SolidDesc::integrator): Implicit (default): one generalized-alpha step over the whole
 //   dt (Chung & Hulbert 1993, rho_inf = 0.8), Newton iterations on the tangent (elastic
 //   sum_i V B_i^T (dP/dF)_i B_i, hourglass, weak-pair springs, ghosts by the chain rule) with a
-//   banded LU, a line search, and 2, 4, ... implicit steps where one fails; solid_implicit.cpp. Explicit: symplectic Euler (paper
-//   Eqs. 23-24) in sub-steps h <= cfl * min(dx, dy) / c_p, c_p = sqrt((lambda + 2 mu) / rho),
-//   the P-wave speed (250 m/s for the baffle, nu = 0.49). A broken solid (contact of its pieces)
-//   and a step that ends past a wall face take the explicit sub-steps.
+//   banded LU, a line search, and 2, 4, ... implicit steps where one fails; solid_implicit.cpp.
+//   Explicit: symplectic Euler (paper Eqs. 23-24) in sub-steps h <= cfl * min(dx, dy) / c_p, c_p =
+//   sqrt((lambda + 2 mu) / rho), the P-wave speed (250 m/s for the baffle, nu = 0.49). A broken
+//   solid (contact of its pieces) and a step that ends past a wall face take the explicit
+//   sub-steps.
 // Lattice: n particles across a side of length W sit at pitch W / sqrt(n^2 - 1) about its
 //   centre, so sum V y^2 = W^3/12 per unit length (the section's exact second moment; cell centres
 //   at pitch W/n give 1 - 1/n^2 of it, -6 % with 4 particles across); volume and mass are exact.
@@ -44,9 +45,9 @@
 //   that has lost a bond carries no stress of its own any more (element erosion: re-fitting its
 //   gradient on the torn, one-sided stencil injects energy and the crack explodes); it is still
 //   held by its intact neighbours' stresses (their F uses its position), and a bond between two
-//   such particles is a central spring (stiffness E V^2 W / |X_ij|^2, unstressed when it appears). The same holds for a particle
-//   whose neighbourhood cannot support a gradient (< 3 bonds or 4 det B / tr(B)^2 < 0.25). A
-//   particle with no bonds left is free.
+//   such particles is a central spring (stiffness E V^2 W / |X_ij|^2, unstressed when it appears).
+//   The same holds for a particle whose neighbourhood cannot support a gradient (< 3 bonds or 4 det
+//   B / tr(B)^2 < 0.25). A particle with no bonds left is free.
 // Pieces: once a bond has broken, particles without an intact bond between them repel when closer
 //   than the spacing (linear spring-dashpot, stiffness E; solid_self_contact.h), so that pieces do
 //   not pass through each other.
@@ -78,9 +79,9 @@ class StateReader;
 enum class SolidMaterial { NeoHookean, StVenantKirchhoff };
 // Gradient operator G_ij in F_i = sum_j (x_j - x_i) G_ij^T:
 //   Linear: G_ij = V L_i grad W_ij (first-order consistent kernel-gradient correction);
-//   Quadratic: moving-least-squares fit of a quadratic polynomial, exact for quadratic fields, which
-//   removes the one-sided-stencil bias of the strain at free surfaces (bending of thin plates);
-//   falls back to Linear where the neighbourhood cannot support the quadratic fit.
+//   Quadratic: moving-least-squares fit of a quadratic polynomial, exact for quadratic fields,
+//   which removes the one-sided-stencil bias of the strain at free surfaces (bending of thin
+//   plates); falls back to Linear where the neighbourhood cannot support the quadratic fit.
 enum class SolidGradient { Linear, Quadratic };
 
 struct SolidOptions {
@@ -120,12 +121,12 @@ struct SolidOptions {
 
 // What the advances of a solid did, counted since it was built (run.json timing.solid_steps).
 struct SolidStepCounts {
-  long advances = 0;            // advance() calls
-  long implicit_steps = 0;      // generalized-alpha steps, each part of a subdivided advance counted
-  long subdivided = 0;          // implicit advances taken as 2, 4, ... steps
-  long newton_iterations = 0;   // Newton updates (all implicit steps, failed ones included)
-  long factorizations = 0;      // LU factorisations of the tangent
-  long tangents_reused = 0;     // steps that took the predictor's start factorisation instead
+  long advances = 0;           // advance() calls
+  long implicit_steps = 0;     // generalized-alpha steps, each part of a subdivided advance counted
+  long subdivided = 0;         // implicit advances taken as 2, 4, ... steps
+  long newton_iterations = 0;  // Newton updates (all implicit steps, failed ones included)
+  long factorizations = 0;     // LU factorisations of the tangent
+  long tangents_reused = 0;    // steps that took the predictor's start factorisation instead
   long explicit_fallbacks = 0;  // implicit advances that failed at the smallest step: sub-steps
   long contact_redos = 0;       // implicit advances ending past a wall face: redone in sub-steps
   long explicit_substeps = 0;   // symplectic-Euler sub-steps, for whatever reason
@@ -177,7 +178,7 @@ class ElasticSolid {
   // of advance(); off by default (a standalone solid has no tank).
   void set_wall_contact(const SolidWallContact& c) { walls_ = c; }
   const SolidWallContact& wall_contact() const { return walls_; }
-  long wall_contacts() const { return wall_contacts_; }  // particle-face corrections so far
+  long wall_contacts() const { return wall_contacts_; }    // particle-face corrections so far
   long piece_contacts() const { return piece_contacts_; }  // contacting pairs summed over sub-steps
 
   // elastic + hourglass acceleration (m/s^2) of the free particles at the current positions;
@@ -187,10 +188,10 @@ class ElasticSolid {
   // Advances by dt (s) under the external acceleration a_ext (2 x size(), m/s^2, held constant;
   // 0 columns = none). SolidIntegrator::Implicit (the description's integrator, while no bond has
   // broken): one generalized-alpha step (2, 4, ... where Newton fails; solid_implicit.cpp), then
-  // the wall contact and the bond check. Explicit, or once a bond has broken: n = ceil(dt / stable_dt()) equal sub-steps of
-  // symplectic Euler, bonds checked and walls applied after each. If v_avg is given it receives the
-  // time-averaged velocity over dt, (x(t + dt) - x(t)) / dt, 2 x size(). Returns the sub-steps
-  // (implicit or explicit) taken.
+  // the wall contact and the bond check. Explicit, or once a bond has broken: n = ceil(dt /
+  // stable_dt()) equal sub-steps of symplectic Euler, bonds checked and walls applied after each.
+  // If v_avg is given it receives the time-averaged velocity over dt, (x(t + dt) - x(t)) / dt, 2 x
+  // size(). Returns the sub-steps (implicit or explicit) taken.
   int advance(double dt, const Eigen::Matrix2Xd& a_ext, Eigen::Matrix2Xd* v_avg = nullptr);
   SolidIntegrator integrator() const { return desc_.integrator; }
   void set_integrator(SolidIntegrator i) { desc_.integrator = i; }
@@ -217,7 +218,7 @@ class ElasticSolid {
   double max_bond_strain() const;  // over the intact bonds, at the current positions
   int broken_bonds() const { return broken_total_; }
   const Eigen::VectorXi& broken_per_particle() const { return broken_free_; }  // size()
-  long intact_bonds() const;  // pairs
+  long intact_bonds() const;                                                   // pairs
 
   // plane-strain Cauchy stress (Pa) of free particle i, 3x3 with sigma_zz; zero for a particle
   // that carries no stress (see above).
@@ -255,7 +256,8 @@ class ElasticSolid {
   // constant) on free particles, constant: the block does not depend on x (hourglass; skipped
   // unless with_constant); the calls and their order depend on the bonds only, not on x
   template <class Sink>
-  void force_jacobian_blocks(const Eigen::Matrix2Xd& x, Sink&& sink, bool with_constant = true) const;
+  void force_jacobian_blocks(const Eigen::Matrix2Xd& x, Sink&& sink,
+                             bool with_constant = true) const;
   Eigen::Matrix<double, 4, 4> stress_tangent(const Eigen::Matrix2d& F) const;  // dP/dF
   // the tangent at positions x (all particles) with coefficient coef (see solid_implicit.cpp);
   // start: the step's first, kept (or taken as kept) for take_start_tangent; false: singular
@@ -281,22 +283,22 @@ class ElasticSolid {
   Eigen::Matrix2Xd X_, x_, v_;  // all particles (free first, then ghosts)
 
   // bonds, CSR over all particles (both directions stored)
-  std::vector<int> row_;     // size N+1
-  std::vector<int> col_;     // neighbour index
-  std::vector<double> gw_;   // reference kernel gradient, 2 per bond
-  std::vector<double> gc_;   // gradient weights G_ij (1/m, includes V), 2 per bond
-  std::vector<int> mir_;     // index of the bond (j, i) in row j
-  std::vector<double> gm_;   // G_ji (the mirror bond's weights), 2 per bond
-  std::vector<double> xr_;   // X_j - X_i, 2 per bond
-  std::vector<double> hc_;   // hourglass (or weak-pair spring) coefficient, N/m^2 per m
-  std::vector<double> fa_;   // weights of F_i, F_j in the bond's Fbar, 2 per bond
-  std::vector<double> sumg_; // sum_j G_ij per particle, 2 per particle
-  std::vector<double> w_;    // kernel value at |X_ij|
-  std::vector<double> r0_;   // |X_ij|
-  std::vector<double> ls_;   // rest length of a weak-pair spring (m; < 0: not a spring yet)
-  std::vector<char> weak_;   // per particle: carries no stress
-  std::vector<int> ghost_mirror_;     // per ghost (index - size()): mirrored free particle
-  std::vector<double> ghost_sign_;    // -1 across one clamped side, +1 in a doubly clamped corner
+  std::vector<int> row_;            // size N+1
+  std::vector<int> col_;            // neighbour index
+  std::vector<double> gw_;          // reference kernel gradient, 2 per bond
+  std::vector<double> gc_;          // gradient weights G_ij (1/m, includes V), 2 per bond
+  std::vector<int> mir_;            // index of the bond (j, i) in row j
+  std::vector<double> gm_;          // G_ji (the mirror bond's weights), 2 per bond
+  std::vector<double> xr_;          // X_j - X_i, 2 per bond
+  std::vector<double> hc_;          // hourglass (or weak-pair spring) coefficient, N/m^2 per m
+  std::vector<double> fa_;          // weights of F_i, F_j in the bond's Fbar, 2 per bond
+  std::vector<double> sumg_;        // sum_j G_ij per particle, 2 per particle
+  std::vector<double> w_;           // kernel value at |X_ij|
+  std::vector<double> r0_;          // |X_ij|
+  std::vector<double> ls_;          // rest length of a weak-pair spring (m; < 0: not a spring yet)
+  std::vector<char> weak_;          // per particle: carries no stress
+  std::vector<int> ghost_mirror_;   // per ghost (index - size()): mirrored free particle
+  std::vector<double> ghost_sign_;  // -1 across one clamped side, +1 in a doubly clamped corner
   Eigen::Matrix2d clamp_R_ = Eigen::Matrix2d::Identity();  // rigid placement of the clamp
   Eigen::Vector2d clamp_t_ = Eigen::Vector2d::Zero();
   void update_ghosts();

@@ -57,9 +57,10 @@ class SolidCoupling {
   // Marker positions and velocities from the solid's current state (x = sum phi x_k,
   // v = sum phi v_k); used at set-up.
   void place_markers(ParticleState& s) const;
-  // Predictor: advances a copy of the solid by dt (elastic_solid.h) under its elastic forces, gravity
-  // and the tank's fictitious forces at time t; puts the markers at the predicted positions in s.x
-  // and their displacement rate in v_star. The solid itself stays at r^n. Returns the sub-steps.
+  // Predictor: advances a copy of the solid by dt (elastic_solid.h) under its elastic forces,
+  // gravity and the tank's fictitious forces at time t; puts the markers at the predicted positions
+  // in s.x and their displacement rate in v_star. The solid itself stays at r^n. Returns the
+  // sub-steps.
   int predict(double t, double dt, const TankMotion& motion, ParticleState& s,
               Eigen::Matrix2Xd& v_star);
   // Corrector, after predict(): grad_p is 2 x markers, the pressure gradient (Pa/m) at each marker
@@ -100,7 +101,7 @@ class SolidCoupling {
   static void state_fields(Self& self, Archive& a);
 
   ElasticSolid solid_;
-  ElasticSolid pred_;  // predictor copy
+  ElasticSolid pred_;               // predictor copy
   SolidStepCounts predict_counts_;  // the predictor copies' advances so far
   std::vector<int> markers_;
   // CSR: marker m interpolates from solid particles idx_[off_[m] .. off_[m+1]) with weights phi_
@@ -114,7 +115,7 @@ class SolidCoupling {
   std::vector<int> owner_;      // per solid particle: the marker whose cell it lies in
   // per solid particle: l0^2 over the solid area of its reference cell (see correct())
   std::vector<double> load_scale_;
-  Eigen::Matrix2Xd x_start_;    // marker positions at the start of the step
+  Eigen::Matrix2Xd x_start_;  // marker positions at the start of the step
   Eigen::Matrix2Xd a_ext_, a_p_, work_;
 };
 

@@ -6,7 +6,9 @@
 
 namespace slosh {
 
-inline double kernel_weight(double r, double re) { return (r > 0.0 && r < re) ? re / r - 1.0 : 0.0; }
+inline double kernel_weight(double r, double re) {
+  return (r > 0.0 && r < re) ? re / r - 1.0 : 0.0;
+}
 
 struct KernelConstants {
   double re = 0;      // m, radius of influence

@@ -24,8 +24,8 @@ Eigen::Vector2d laplacian(const NeighbourList& nl, const std::vector<Kind>& kind
   return (2.0 * kDim / (lambda * n0)) * sum;
 }
 
-double divergence(const NeighbourList& nl, const std::vector<Kind>& kind,
-                  const Eigen::Matrix2Xd& v, int i, double n0) {
+double divergence(const NeighbourList& nl, const std::vector<Kind>& kind, const Eigen::Matrix2Xd& v,
+                  int i, double n0) {
   double sum = 0;
   for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
     if (kind[nb->j] == Kind::Dummy || nb->w == 0) continue;

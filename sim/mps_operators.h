@@ -21,8 +21,8 @@ Eigen::Vector2d laplacian(const NeighbourList& nl, const std::vector<Kind>& kind
                           const Eigen::Matrix2Xd& v, int i, double lambda, double n0);
 
 // d/n0 sum_j (v_j - v_i).r_ij / r_ij^2 w_ij.
-double divergence(const NeighbourList& nl, const std::vector<Kind>& kind,
-                  const Eigen::Matrix2Xd& v, int i, double n0);
+double divergence(const NeighbourList& nl, const std::vector<Kind>& kind, const Eigen::Matrix2Xd& v,
+                  int i, double n0);
 
 // Pressure gradient, Eq. 5 in the form of Koshizuka & Oka (1996): sum_j (p_j - p_min,i) instead of
 // (p_j + p_i). p_min is the lowest pressure among i and its neighbours; with it every pair repels,
@@ -35,6 +35,7 @@ double divergence(const NeighbourList& nl, const std::vector<Kind>& kind,
 // to the wall lattice. Falls back to d/n0 where det C < kCorrectionMinDet (n0/d)^2 (splashes).
 constexpr double kCorrectionMinDet = 0.1;
 Eigen::Vector2d pressure_gradient(const NeighbourList& nl, const std::vector<Kind>& kind,
-                                  const Eigen::VectorXd& p, int i, double n0, bool corrected = false);
+                                  const Eigen::VectorXd& p, int i, double n0,
+                                  bool corrected = false);
 
 }  // namespace slosh

@@ -29,7 +29,7 @@ void set_weights_scalar(Neighbour* nb, Neighbour* const end, double re, double r
 // time): packed square roots and divisions round as the scalar ones do, so the weights are
 // kernel_weight's to the bit
 __attribute__((target("avx"))) void set_weights_avx(Neighbour* nb, Neighbour* const end, double re,
-                                                     double re_lap) {
+                                                    double re_lap) {
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
   const __m256d re_v = _mm256_set1_pd(re), re_lap_v = _mm256_set1_pd(re_lap);
   alignas(32) double w[4], w_lap[4];

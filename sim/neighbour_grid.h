@@ -75,7 +75,7 @@ class NeighbourList {
   Eigen::Vector2d lo_{0, 0};
   double re_ = 0, re_lap_ = 0, skin_ = 0, inv_cell_ = 0;
   long builds_ = 0;
-  bool avx_ = false;  // the CPU runs AVX: weights four at a time
+  bool avx_ = false;                   // the CPU runs AVX: weights four at a time
   Eigen::Matrix2Xd x_built_, x_seen_;  // positions at the last build, at the last build or refresh
   int nx_ = 0, ny_ = 0;
   std::vector<int> cell_start_, cell_fill_, cell_items_, particle_cell_;

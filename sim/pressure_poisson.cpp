@@ -1,9 +1,9 @@
 #include "pressure_poisson.h"
 
-#include "mps_operators.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "mps_operators.h"
 
 namespace slosh {
 
@@ -41,8 +41,8 @@ void surface_values(const NeighbourList& nl, const ParticleState& s, const Eigen
 
 }  // namespace
 
-PpeSettings ppe_settings(const SceneDesc& sc, const KernelConstants& k, const KernelConstants& k_lap,
-                         double dt) {
+PpeSettings ppe_settings(const SceneDesc& sc, const KernelConstants& k,
+                         const KernelConstants& k_lap, double dt) {
   PpeSettings set;
   set.density = sc.density;
   set.dt = dt;
@@ -79,9 +79,7 @@ void assemble_ppe(const NeighbourList& nl, const ParticleState& s, const Eigen::
   // rows filled in parallel (each row on its own, so the thread count cannot change a value).
   // The matrix is symmetric, so the rows written as Eigen's columns give A itself.
   sys.row_start.assign(static_cast<std::size_t>(rows) + 1, 0);
-  auto couples = [&](const Neighbour& nb) {
-    return s.kind[nb.j] != Kind::Dummy && nb.w_lap != 0;
-  };
+  auto couples = [&](const Neighbour& nb) { return s.kind[nb.j] != Kind::Dummy && nb.w_lap != 0; };
 #pragma omp parallel for schedule(static)
   for (int r = 0; r < rows; ++r) {
     const int i = sys.particle_of[r];

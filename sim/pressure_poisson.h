@@ -31,8 +31,8 @@
 namespace slosh {
 
 struct PpeSettings {
-  double density = 1000;  // kg/m^3
-  double dt = 1e-3;       // s
+  double density = 1000;          // kg/m^3
+  double dt = 1e-3;               // s
   double n0 = 1;                  // number density radius (source, surface)
   double n0_lap = 1, lambda = 1;  // Laplacian radius
   double beta = 0.97;
@@ -45,8 +45,8 @@ struct PpeSettings {
 };
 
 // The settings a scene gives: k for number density and surface, k_lap for the Laplacian.
-PpeSettings ppe_settings(const SceneDesc& sc, const KernelConstants& k, const KernelConstants& k_lap,
-                         double dt);
+PpeSettings ppe_settings(const SceneDesc& sc, const KernelConstants& k,
+                         const KernelConstants& k_lap, double dt);
 
 struct PpeSystem {
   std::vector<int> unknown_of;   // particle -> row, -1 if Dirichlet or dummy

@@ -1,11 +1,11 @@
 #include "pressure_solver.h"
 
-#include "amg_preconditioner.h"
-
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <stdexcept>
+
+#include "amg_preconditioner.h"
 
 namespace slosh {
 namespace {
@@ -54,7 +54,8 @@ class CgSolver final : public PressureSolver {
 // rows of P following their particles (set_unknowns).
 class AmgSolver final : public PressureSolver {
  public:
-  AmgSolver(double tolerance, int rebuild) : tolerance_(tolerance), rebuild_(std::max(1, rebuild)) {}
+  AmgSolver(double tolerance, int rebuild)
+      : tolerance_(tolerance), rebuild_(std::max(1, rebuild)) {}
   void set_unknowns(const std::vector<int>& particle_of) override { next_ = particle_of; }
   void solve(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b,
              Eigen::VectorXd& x) override {
@@ -114,7 +115,8 @@ class AmgSolver final : public PressureSolver {
 
 std::unique_ptr<PressureSolver> make_pressure_solver(PressureSolverKind kind, double cg_tolerance,
                                                      IcOrdering ordering, int amg_rebuild) {
-  if (kind == PressureSolverKind::Amg) return std::make_unique<AmgSolver>(cg_tolerance, amg_rebuild);
+  if (kind == PressureSolverKind::Amg)
+    return std::make_unique<AmgSolver>(cg_tolerance, amg_rebuild);
   if (kind == PressureSolverKind::Cg) {
     if (ordering == IcOrdering::Amd)
       return std::make_unique<CgSolver<Eigen::AMDOrdering<int>>>(cg_tolerance);

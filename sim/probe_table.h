@@ -1,4 +1,5 @@
-// probes.csv read back (plots, summary figures): named columns of doubles, NaN where a cell is empty.
+// probes.csv read back (plots, summary figures): named columns of doubles, NaN where a cell is
+// empty.
 #pragma once
 
 #include <string>
@@ -7,7 +8,7 @@
 namespace slosh {
 
 struct ProbeTable {
-  std::vector<std::string> names;           // header, first is "t"
+  std::vector<std::string> names;            // header, first is "t"
   std::vector<std::vector<double>> columns;  // columns[i][row]
 
   // nullptr when the column is absent.

@@ -26,7 +26,8 @@ Probes measure_fluid_probes(const ParticleState& s, const TankLayout& layout,
   }
   out.kinetic_energy = ke;
   out.wave_left = top_left > -1e8 ? top_left + 0.5 * l0 - layout.still_level : -layout.still_level;
-  out.wave_right = top_right > -1e8 ? top_right + 0.5 * l0 - layout.still_level : -layout.still_level;
+  out.wave_right =
+      top_right > -1e8 ? top_right + 0.5 * l0 - layout.still_level : -layout.still_level;
   if (set.front) out.front_x = front;
 
   // right-wall sensor: linear interpolation between the wall particles around sensor_y

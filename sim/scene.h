@@ -22,13 +22,13 @@ enum class SolidIntegrator { Implicit, Explicit };
 
 struct SolidDesc {
   Rect rect;
-  double density = 1100.0;         // kg/m^3
-  double youngs_modulus = 4.0e6;   // Pa
+  double density = 1100.0;        // kg/m^3
+  double youngs_modulus = 4.0e6;  // Pa
   double poisson_ratio = 0.49;
-  std::vector<Side> clamp;         // sides held fixed to the tank
+  std::vector<Side> clamp;             // sides held fixed to the tank
   std::optional<double> break_strain;  // (l - l0)/l0 at which a bond breaks; none = unbreakable
-  double spacing_ratio = 0.25;     // solid particle spacing / l0 (finer than the fluid's)
-  double damping = 0.0;            // 1/s, mass-proportional velocity damping of the solid
+  double spacing_ratio = 0.25;         // solid particle spacing / l0 (finer than the fluid's)
+  double damping = 0.0;                // 1/s, mass-proportional velocity damping of the solid
   SolidIntegrator integrator = SolidIntegrator::Implicit;
 };
 
@@ -41,17 +41,17 @@ struct SceneDesc {
   double gravity = 9.81;  // m/s^2
 
   // resolution
-  double l0 = 0.004;        // m, fluid particle spacing
-  double re_factor = 2.1;   // re = re_factor * l0 (number density, gradient)
+  double l0 = 0.004;                 // m, fluid particle spacing
+  double re_factor = 2.1;            // re = re_factor * l0 (number density, gradient)
   double re_laplacian_factor = 3.1;  // Laplacian radius / l0 (Koshizuka's standard MPS)
-  double neighbour_skin = 0.1;  // Verlet skin of the neighbour lists / l0 (speed only)
-  double beta = 0.97;       // free-surface threshold on n*/n0
+  double neighbour_skin = 0.1;       // Verlet skin of the neighbour lists / l0 (speed only)
+  double beta = 0.97;                // free-surface threshold on n*/n0
 
   // time
-  double t_end = 1.0;                // s
-  std::optional<double> fixed_dt;    // s; none = adaptive
-  double courant = 0.2;              // adaptive: dt <= courant * l0 / |v|max
-  double dt_max = 1.0e-3;            // s, adaptive upper bound
+  double t_end = 1.0;              // s
+  std::optional<double> fixed_dt;  // s; none = adaptive
+  double courant = 0.2;            // adaptive: dt <= courant * l0 / |v|max
+  double dt_max = 1.0e-3;          // s, adaptive upper bound
 
   // tank
   double tank_width = 0.609;   // m
@@ -93,14 +93,14 @@ struct SceneDesc {
   // at 1e-8 the tip's range at a fixed 1e-4 s lay 7 % off 1e-9 and 1e-10; at the adaptive step
   // 1e-9 to 1e-11 and CHOLMOD agree within 3 % (VALIDATION.md 'cg-tolerance')
   double cg_tolerance = 1e-8;
-  double collision_distance = 0.5;   // in units of l0 (Eqs. 28-31)
+  double collision_distance = 0.5;  // in units of l0 (Eqs. 28-31)
   double collision_restitution = 0.2;
 
   // output
-  double probe_interval = 0.01;     // s
+  double probe_interval = 0.01;           // s
   double snapshot_interval = 1.0 / 30.0;  // s (one rendered frame each)
-  double pressure_sensor_y = 0.015;  // m above the tank bottom, right wall
-  bool dam_break_front = false;      // write front_x
+  double pressure_sensor_y = 0.015;       // m above the tank bottom, right wall
+  bool dam_break_front = false;           // write front_x
 };
 
 }  // namespace slosh

@@ -32,8 +32,8 @@ void smagorinsky_stress(const NeighbourList& nl, const std::vector<Kind>& kind,
   }
 }
 
-Eigen::Vector2d sps_force(const NeighbourList& nl, const std::vector<Kind>& kind,
-                          const SpsField& f, int i, double n0) {
+Eigen::Vector2d sps_force(const NeighbourList& nl, const std::vector<Kind>& kind, const SpsField& f,
+                          int i, double n0) {
   Eigen::Vector2d sum(0, 0);
   for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
     if (kind[nb->j] == Kind::Dummy || nb->w == 0) continue;

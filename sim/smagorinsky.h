@@ -27,7 +27,7 @@ void smagorinsky_stress(const NeighbourList& nl, const std::vector<Kind>& kind,
                         SpsField& out);
 
 // F_sps at particle i (m/s^2).
-Eigen::Vector2d sps_force(const NeighbourList& nl, const std::vector<Kind>& kind,
-                          const SpsField& f, int i, double n0);
+Eigen::Vector2d sps_force(const NeighbourList& nl, const std::vector<Kind>& kind, const SpsField& f,
+                          int i, double n0);
 
 }  // namespace slosh

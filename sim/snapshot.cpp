@@ -1,9 +1,9 @@
 #include "snapshot.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -79,13 +79,15 @@ void write_vtp(const std::string& path, const Snapshot& snap) {
   for (auto k : s.kind) append(kind.bytes, static_cast<std::uint8_t>(k));
   point_data.push_back(std::move(kind));
   Array broken{"broken_bonds", "Int32", 1, {}};
-  for (std::size_t i = 0; i < count; ++i) append(broken.bytes, static_cast<std::int32_t>(s.broken[i]));
+  for (std::size_t i = 0; i < count; ++i)
+    append(broken.bytes, static_cast<std::int32_t>(s.broken[i]));
   point_data.push_back(std::move(broken));
   vector("displacement", snap.displacement);
   vector("fluid_load", snap.fluid_load);
   Array lab{"position_lab", "Float64", 3, {}};
   for (std::size_t i = 0; i < count; ++i) {
-    const Eigen::Vector2d p = to_lab_frame(s.x.col(static_cast<Eigen::Index>(i)), snap.roll_deg, snap.pivot);
+    const Eigen::Vector2d p =
+        to_lab_frame(s.x.col(static_cast<Eigen::Index>(i)), snap.roll_deg, snap.pivot);
     append(lab.bytes, p.x());
     append(lab.bytes, p.y());
     append(lab.bytes, 0.0);
@@ -123,7 +125,8 @@ void write_vtp(const std::string& path, const Snapshot& snap) {
       << "<DataArray type=\"Float64\" Name=\"Pivot\" NumberOfTuples=\"1\" NumberOfComponents=\"3\" "
          "format=\"ascii\">"
       << snap.pivot.x() << " " << snap.pivot.y() << " 0</DataArray>\n</FieldData>\n"
-      << "<Piece NumberOfPoints=\"" << count << "\" NumberOfVerts=\"" << count << "\">\n<PointData>\n";
+      << "<Piece NumberOfPoints=\"" << count << "\" NumberOfVerts=\"" << count
+      << "\">\n<PointData>\n";
   for (const auto& a : point_data) array_tag(a);
   xml << "</PointData>\n<Points>\n";
   array_tag(points);
@@ -175,7 +178,8 @@ Snapshot read_vtp(const std::string& path) {
   s.resize(static_cast<Eigen::Index>(count));
   // 3-component Float32 arrays into a 2 x count matrix, made on first sight
   const auto vec = [&](Eigen::Matrix2Xd& m, std::size_t i, std::size_t& at) {
-    if (m.cols() != static_cast<Eigen::Index>(count)) m.setZero(2, static_cast<Eigen::Index>(count));
+    if (m.cols() != static_cast<Eigen::Index>(count))
+      m.setZero(2, static_cast<Eigen::Index>(count));
     m(0, i) = take<float>(text, at);
     m(1, i) = take<float>(text, at);
     take<float>(text, at);
@@ -229,7 +233,8 @@ Snapshot read_vtp(const std::string& path) {
   return snap;
 }
 
-void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries) {
+void write_pvd(const std::string& path,
+               const std::vector<std::pair<double, std::string>>& entries) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path);
   out.precision(10);
@@ -253,7 +258,8 @@ std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
   return entries;
 }
 
-Eigen::Vector2d to_lab_frame(const Eigen::Vector2d& x, double roll_deg, const Eigen::Vector2d& pivot) {
+Eigen::Vector2d to_lab_frame(const Eigen::Vector2d& x, double roll_deg,
+                             const Eigen::Vector2d& pivot) {
   const double a = roll_deg * M_PI / 180.0, c = std::cos(a), sn = std::sin(a);
   const Eigen::Vector2d r = x - pivot;
   return pivot + Eigen::Vector2d(c * r.x() - sn * r.y(), sn * r.x() + c * r.y());

@@ -14,8 +14,8 @@
 namespace slosh {
 
 struct Snapshot {
-  double t = 0;         // s
-  double roll_deg = 0;  // tank roll angle at t, counter-clockwise about pivot
+  double t = 0;                 // s
+  double roll_deg = 0;          // tank roll angle at t, counter-clockwise about pivot
   Eigen::Vector2d pivot{0, 0};  // m, tank frame: the roll axis (width/2, 0)
   ParticleState state;
   // 2 x size() or empty (written as zeros): solid particles' displacement from their rest
@@ -25,7 +25,8 @@ struct Snapshot {
 };
 
 // Tank frame -> lab frame: rotation by roll_deg about pivot (what the frames draw in the lab view).
-Eigen::Vector2d to_lab_frame(const Eigen::Vector2d& x, double roll_deg, const Eigen::Vector2d& pivot);
+Eigen::Vector2d to_lab_frame(const Eigen::Vector2d& x, double roll_deg,
+                             const Eigen::Vector2d& pivot);
 
 // Throws std::runtime_error when the file cannot be written or read, or (read_vtp) holds a
 // particle with a non-finite position.

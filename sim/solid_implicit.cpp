@@ -119,8 +119,8 @@ Mat4 ElasticSolid::stress_tangent(const Eigen::Matrix2d& F) const {
     for (int b = 0; b < 2; ++b)
       for (int c = 0; c < 2; ++c)
         for (int d = 0; d < 2; ++d)
-          C(2 * a + b, 2 * c + d) = (a == c && b == d ? mu_ : 0.0) + lambda_ * H(a, b) * H(c, d) -
-                                    s * H(a, d) * H(c, b);
+          C(2 * a + b, 2 * c + d) =
+              (a == c && b == d ? mu_ : 0.0) + lambda_ * H(a, b) * H(c, d) - s * H(a, d) * H(c, b);
   return C;
 }
 
@@ -179,7 +179,8 @@ void ElasticSolid::force_jacobian_blocks(const Eigen::Matrix2Xd& x, Sink&& sink,
         const Eigen::Vector2d bq = stencil_weight(i, t < 0 ? -1 : b0 + t);
         Eigen::Matrix2d block;  // (a, c) = -V sum_d W_p(a, (c, d)) bq_d
         for (int a = 0; a < 2; ++a)
-          for (int c = 0; c < 2; ++c) block(a, c) = -vol_ * (w(a, 2 * c) * bq(0) + w(a, 2 * c + 1) * bq(1));
+          for (int c = 0; c < 2; ++c)
+            block(a, c) = -vol_ * (w(a, 2 * c) * bq(0) + w(a, 2 * c + 1) * bq(1));
         add(p, stencil_particle(i, t < 0 ? -1 : b0 + t), block);
       }
     }
@@ -206,7 +207,8 @@ void ElasticSolid::force_jacobian_blocks(const Eigen::Matrix2Xd& x, Sink&& sink,
           const std::size_t so = static_cast<std::size_t>(owner);
           for (int s = -1; s < row_[so + 1] - row_[so]; ++s) {
             const int bond = s < 0 ? -1 : row_[so] + s;
-            add(i, stencil_particle(owner, bond), (-c * a * stencil_weight(owner, bond).dot(X)) * I);
+            add(i, stencil_particle(owner, bond),
+                (-c * a * stencil_weight(owner, bond).dot(X)) * I);
           }
         }
       } else {
@@ -263,9 +265,9 @@ bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef, boo
         for (int c = 0; c < 2; ++c) {
           const int r = static_cast<int>(2 * p + a), col = static_cast<int>(2 * q + c);
           width_rows = std::max<long>(width_rows, std::abs(r - col));
-          width_columns = std::max<long>(
-              width_columns, std::abs(by_column[static_cast<std::size_t>(r)] -
-                                      by_column[static_cast<std::size_t>(col)]));
+          width_columns =
+              std::max<long>(width_columns, std::abs(by_column[static_cast<std::size_t>(r)] -
+                                                     by_column[static_cast<std::size_t>(col)]));
         }
     });
     pt.n = n;
@@ -279,22 +281,23 @@ bool ElasticSolid::factorize_tangent(const Eigen::Matrix2Xd& x, double coef, boo
     pt.ld = 2 * pt.kl + pt.ku + 1;
     const int kv = pt.kl + pt.ku;
     auto position = [&](int r, int c) {
-      const int i = pt.order[static_cast<std::size_t>(r)], j = pt.order[static_cast<std::size_t>(c)];
+      const int i = pt.order[static_cast<std::size_t>(r)],
+                j = pt.order[static_cast<std::size_t>(c)];
       return (kv + i - j) + j * pt.ld;
     };
     pt.constant.assign(static_cast<std::size_t>(pt.ld) * static_cast<std::size_t>(n), 0.0);
     for (int i = 0; i < n; ++i) pt.diagonal.push_back(position(i, i));
-    force_jacobian_blocks(x, [&](Eigen::Index p, Eigen::Index q, const Eigen::Matrix2d& b,
-                                 bool constant) {
-      for (int a = 0; a < 2; ++a)
-        for (int c = 0; c < 2; ++c) {
-          const int k = position(static_cast<int>(2 * p + a), static_cast<int>(2 * q + c));
-          if (constant)
-            pt.constant[static_cast<std::size_t>(k)] += s * b(a, c);
-          else
-            pt.pos.push_back(k);
-        }
-    });
+    force_jacobian_blocks(
+        x, [&](Eigen::Index p, Eigen::Index q, const Eigen::Matrix2d& b, bool constant) {
+          for (int a = 0; a < 2; ++a)
+            for (int c = 0; c < 2; ++c) {
+              const int k = position(static_cast<int>(2 * p + a), static_cast<int>(2 * q + c));
+              if (constant)
+                pt.constant[static_cast<std::size_t>(k)] += s * b(a, c);
+              else
+                pt.pos.push_back(k);
+            }
+        });
     pattern_ = std::move(pattern);
   }
   const TangentPattern& pt = *pattern_;

@@ -43,8 +43,9 @@ int add_self_contact(const SolidSelfContact& c, const Eigen::Ref<const Eigen::Ma
     return work.key[static_cast<std::size_t>(a)] < work.key[static_cast<std::size_t>(b)];
   });
   auto first_in = [&](long key) {
-    return std::lower_bound(work.order.begin(), work.order.end(), key,
-                            [&](int a, long k) { return work.key[static_cast<std::size_t>(a)] < k; });
+    return std::lower_bound(work.order.begin(), work.order.end(), key, [&](int a, long k) {
+      return work.key[static_cast<std::size_t>(a)] < k;
+    });
   };
   const double d2 = c.distance * c.distance;
   const double inv_m = 1.0 / mass;

@@ -14,9 +14,9 @@
 // c = 2 zeta sqrt(k m / 2) (zeta = damping ratio of the pair, reduced mass m / 2). The pair's
 // frequency sqrt(2 k / m) = sqrt(2 E / (rho dx dy)) is at most sqrt(2) c_p / dx for nu >= 0
 // (0.34 c_p / dx at nu = 0.49), so omega h <= 0.57 at the solid's sub-step h = 0.4 dx / c_p, well
-// inside symplectic Euler's limit of 2, also with a few contacts per particle. Bonded pairs are skipped: their stress already resists
-// compression (and an intact solid has no unbonded pair within a spacing, so its results do not
-// change).
+// inside symplectic Euler's limit of 2, also with a few contacts per particle. Bonded pairs are
+// skipped: their stress already resists compression (and an intact solid has no unbonded pair
+// within a spacing, so its results do not change).
 #pragma once
 
 #include <Eigen/Core>

@@ -7,9 +7,10 @@
 // and sank through the floor at 0.2-1.2 m/s, 1 m below the tank by t = 2 s.
 //
 // Model: a hard, frictionless wall enforced by projection (the stiff limit of a penalty force,
-// without a stiffness that would shorten the sub-step): after each explicit sub-step, a particle whose centre lies past
-// the contact plane (inner face moved `gap` into the tank) is put back on the plane, and its
-// normal velocity, if it points into the wall, is reversed and scaled by the restitution e:
+// without a stiffness that would shorten the sub-step): after each explicit sub-step, a particle
+// whose centre lies past the contact plane (inner face moved `gap` into the tank) is put back on
+// the plane, and its normal velocity, if it points into the wall, is reversed and scaled by the
+// restitution e:
 //   x_n <- gap,  v_n <- -e v_n  (v_n < 0 into the wall);  tangential velocity unchanged.
 // The correction is applied every sub-step (h ~ 1.6 us), so a particle moves at most h |v| past
 // the plane before it is put back: no tunnelling at any speed the solid can reach.

@@ -93,7 +93,8 @@ class StateReader {
   }
   void get(std::string& s) {
     const auto n = size();
-    if (n > left_) fail("corrupt string length " + std::to_string(n) + " (more than the file holds)");
+    if (n > left_)
+      fail("corrupt string length " + std::to_string(n) + " (more than the file holds)");
     s.resize(n);
     bytes(s.data(), n);
   }

@@ -12,7 +12,9 @@ TankMotion::TankMotion(bool moving, double amplitude_deg, double period, double 
       gravity_(gravity),
       pivot_(pivot) {}
 
-double TankMotion::theta(double t) const { return moving_ ? amplitude_ * std::sin(omega_ * t) : 0; }
+double TankMotion::theta(double t) const {
+  return moving_ ? amplitude_ * std::sin(omega_ * t) : 0;
+}
 double TankMotion::theta_dot(double t) const {
   return moving_ ? amplitude_ * omega_ * std::cos(omega_ * t) : 0;
 }

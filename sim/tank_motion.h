@@ -1,6 +1,7 @@
 // Forced roll of the tank, Eq. 32 of Yang et al. (2018): theta = theta_max sin(2 pi t / T) about
 // the bottom mid-point. The solver works in the tank frame, where the roll appears as body forces
-// (docs/DESIGN.md section 2): gravity rotated into the tank frame, centrifugal, Coriolis and Euler terms
+// (docs/DESIGN.md section 2): gravity rotated into the tank frame, centrifugal, Coriolis and Euler
+// terms
 //   a_x = -g sin(theta) + thetadot^2 x + 2 thetadot v_y + thetaddot y
 //   a_y = -g cos(theta) + thetadot^2 y - 2 thetadot v_x - thetaddot x
 // with (x, y) relative to the pivot.
@@ -13,9 +14,10 @@ namespace slosh {
 class TankMotion {
  public:
   TankMotion() = default;
-  TankMotion(bool moving, double amplitude_deg, double period, double gravity, Eigen::Vector2d pivot);
+  TankMotion(bool moving, double amplitude_deg, double period, double gravity,
+             Eigen::Vector2d pivot);
 
-  double theta(double t) const;     // rad, positive counter-clockwise
+  double theta(double t) const;       // rad, positive counter-clockwise
   double theta_dot(double t) const;   // rad/s
   double theta_ddot(double t) const;  // rad/s^2
   // Body acceleration (m/s^2) at tank-frame position x with tank-frame velocity v.

@@ -47,8 +47,8 @@ TEST(BenchCli, SolidBenchRejectsAnUnknownArgumentAndARepeatWithoutItsValue) {
 }
 
 TEST(BenchCli, SpeedBenchRejectsBadArgumentsBeforeRunningAnything) {
-  for (const char* args : {"--bogus", "--only", "--only nothing", "--scale 0", "--scale",
-                           "--l0 -4", "--slosh /nonexistent/slosh --no-write"}) {
+  for (const char* args : {"--bogus", "--only", "--only nothing", "--scale 0", "--scale", "--l0 -4",
+                           "--slosh /nonexistent/slosh --no-write"}) {
     const Result r = run(SLOSH_SPEED_BENCH, args);
     EXPECT_EQ(r.status, 2) << args << ": " << r.output;
     EXPECT_NE(r.output.find("slosh_speed_bench:"), std::string::npos) << args << ": " << r.output;

@@ -1,8 +1,9 @@
 // Checkpoints are never trusted blindly and never lost: a damaged, truncated or older file is
 // refused with exit status 2, a failure keeps the file, and a run killed at random moments (some
-// of them while it writes its checkpoint) resumes to outputs bitwise those of a run straight through.
-#include <gtest/gtest.h>
+// of them while it writes its checkpoint) resumes to outputs bitwise those of a run straight
+// through.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -58,8 +59,9 @@ class Checkpoints : public ::testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
 
   std::vector<std::string> args(const fs::path& out, bool resume) const {
-    std::vector<std::string> a = {SLOSH_BINARY, "run", scene_.string(), "--no-render", "-j", "1",
-                                  "--checkpoint-every", "1e-9", "--out", out.string()};
+    std::vector<std::string> a = {SLOSH_BINARY, "run",       scene_.string(),      "--no-render",
+                                  "-j",         "1",         "--checkpoint-every", "1e-9",
+                                  "--out",      out.string()};
     if (resume) a.push_back("--resume");
     return a;
   }

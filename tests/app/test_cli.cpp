@@ -1,4 +1,5 @@
-// The real `slosh` binary: exit statuses, messages and the run directory contract (docs/DESIGN.md section 4).
+// The real `slosh` binary: exit statuses, messages and the run directory contract (docs/DESIGN.md
+// section 4).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -253,7 +254,8 @@ TEST_F(Cli, RunRendersFramesAndVideo) {
   EXPECT_EQ(json::parse(read(out / "run.json"))["outputs"]["render"], "ok");
 
   // render again, another field, in the tank frame
-  const Result again = slosh("render " + quote(out.string()) + " --field speed --frame tank --gif --gif-width 80");
+  const Result again =
+      slosh("render " + quote(out.string()) + " --field speed --frame tank --gif --gif-width 80");
   EXPECT_EQ(again.status, 0) << again.output;
   const gif_test::GifInfo gif = gif_test::read_gif_info((out / "video.gif").string());
   EXPECT_TRUE(gif.valid);
@@ -306,7 +308,8 @@ TEST_F(Cli, FramesDrawnDuringTheRunEqualThoseOfALaterRender) {
   ASSERT_EQ(r.status, 0) << r.output;
   r = slosh(scene + "--set time.end=0.008 --resume --out " + quote(b.string()));
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_TRUE(frame_files(b) == during) << "a resumed run's frames differ from the run straight through";
+  EXPECT_TRUE(frame_files(b) == during)
+      << "a resumed run's frames differ from the run straight through";
 }
 
 // A renderer that cannot write its frames does not stop the run: snapshots, probes and run.json
@@ -317,7 +320,8 @@ TEST_F(Cli, RenderFailureKeepsTheRun) {
   std::ofstream(out / "frames") << "a file where the frames directory goes";
   const Result r = slosh(
       "run scenes/hydrostatic.json --set time.end=0.04 --set render.width=160 "
-      "--set render.height=90 --out " + quote(out.string()));
+      "--set render.height=90 --out " +
+      quote(out.string()));
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("rendering failed"), std::string::npos) << r.output;
   const json run = json::parse(read(out / "run.json"));
@@ -334,7 +338,8 @@ TEST_F(Cli, SimulationFailureWithFramesExitsThree) {
   const fs::path out = dir_ / "fail";
   const Result r = slosh(
       "run scenes/dam_break.json --set time.fixed_dt=0.02 --set resolution.l0=0.01 "
-      "--set render.width=160 --set render.height=90 --out " + quote(out.string()));
+      "--set render.width=160 --set render.height=90 --out " +
+      quote(out.string()));
   ASSERT_EQ(r.status, 3) << r.output;
   const json run = json::parse(read(out / "run.json"));
   EXPECT_EQ(run["status"], "failed");

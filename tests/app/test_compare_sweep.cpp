@@ -1,6 +1,7 @@
-// `slosh compare` and `slosh sweep` on short, coarse runs (docs/DESIGN.md section 4): every promised file, the
-// video's size and frame count (ffprobe), one line per run in the plots, a finished run reused
-// and a changed one rerun, and --emit's commands run one by one giving the sweep's summary.
+// `slosh compare` and `slosh sweep` on short, coarse runs (docs/DESIGN.md section 4): every
+// promised file, the video's size and frame count (ffprobe), one line per run in the plots, a
+// finished run reused and a changed one rerun, and --emit's commands run one by one giving the
+// sweep's summary.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -44,9 +45,10 @@ struct VideoInfo {
   int width = 0, height = 0, frames = 0;
 };
 VideoInfo probe_video(const fs::path& file) {
-  const Result r = shell::run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                              "stream=width,height,nb_read_frames -of default=noprint_wrappers=1 " +
-                              quote(file.string()));
+  const Result r = shell::run(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=width,height,nb_read_frames -of default=noprint_wrappers=1 " +
+      quote(file.string()));
   VideoInfo v;
   std::istringstream in(r.output);
   for (std::string line; std::getline(in, line);) {
@@ -80,7 +82,9 @@ const int kRunRgb[3][3] = {{31, 120, 181}, {217, 94, 3}, {43, 161, 43}};
 int snapshots_of(const fs::path& run_dir) {
   const std::string pvd = read(run_dir / "snapshots" / "particles.pvd");
   int n = 0;
-  for (std::size_t p = pvd.find("<DataSet"); p != std::string::npos; p = pvd.find("<DataSet", p + 1)) ++n;
+  for (std::size_t p = pvd.find("<DataSet"); p != std::string::npos;
+       p = pvd.find("<DataSet", p + 1))
+    ++n;
   return n;
 }
 
@@ -89,8 +93,8 @@ class CompareSweep : public ::testing::Test {
   void SetUp() override {
     ASSERT_TRUE(fs::exists(SLOSH_BINARY)) << "slosh not built: " << SLOSH_BINARY;
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("slosh compare " + std::string(info->name()) + " " +
-                                        std::to_string(getpid()));
+    dir_ = fs::temp_directory_path() /
+           ("slosh compare " + std::string(info->name()) + " " + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     // two still-standing depths of the no-baffle tank: their wall pressures differ clearly
@@ -107,8 +111,8 @@ class CompareSweep : public ::testing::Test {
                .dump();
   }
   Result slosh(const std::string& args) {
-    return shell::run("cd " + quote(dir_.string()) + " && OMP_NUM_THREADS=1 " + quote(SLOSH_BINARY) +
-                      " " + args);
+    return shell::run("cd " + quote(dir_.string()) + " && OMP_NUM_THREADS=1 " +
+                      quote(SLOSH_BINARY) + " " + args);
   }
   fs::path dir_;
 };
@@ -204,14 +208,16 @@ TEST_F(CompareSweep, CompareWritesEveryFileAndReusesFinishedRuns) {
   EXPECT_EQ(read_json(out / "deep" / "run.json")["scene"]["fluid"]["blocks"][0]["max"][1], 0.1);
 
   // and a changed --set reruns both
-  r = slosh("compare shallow.json deep.json --out cmp --no-video --set time.end=0.06 --set "
-            "resolution.l0=0.008 --no-render");
+  r = slosh(
+      "compare shallow.json deep.json --out cmp --no-video --set time.end=0.06 --set "
+      "resolution.l0=0.008 --no-render");
   ASSERT_EQ(r.status, 0) << r.output;
   again = read_json(out / "compare.json");
   EXPECT_FALSE(again["runs"][0]["reused"].get<bool>());
   EXPECT_FALSE(again["runs"][1]["reused"].get<bool>());
 
-  // finished without frames: asked for them, the runs are rendered, not rerun; then reused as they are
+  // finished without frames: asked for them, the runs are rendered, not rerun; then reused as they
+  // are
   const std::string same = " --set time.end=0.06 --set resolution.l0=0.008 --no-video";
   r = slosh("compare shallow.json deep.json --out cmp" + same);
   ASSERT_EQ(r.status, 0) << r.output;
@@ -242,14 +248,17 @@ TEST_F(CompareSweep, SweepAndItsEmittedCommandsGiveTheSameSummary) {
   Result r = slosh("sweep deep.json" + vary + " --out sw --jobs 2" + kShort);
   ASSERT_EQ(r.status, 0) << r.output;
   const fs::path out = dir_ / "sw";
-  for (const char* f : {"sweep.json", "sweep.md", "video.mp4", "plots/pressure.png",
-                        "plots/sweep_p_right_peak.png", "plots/sweep_wave_right_max.png",
-                        "tank.motion.amplitude_deg=2/run.json", "tank.motion.amplitude_deg=8/probes.csv"})
+  for (const char* f :
+       {"sweep.json", "sweep.md", "video.mp4", "plots/pressure.png", "plots/sweep_p_right_peak.png",
+        "plots/sweep_wave_right_max.png", "tank.motion.amplitude_deg=2/run.json",
+        "tank.motion.amplitude_deg=8/probes.csv"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f << "\n" << r.output;
   const json s = read_json(out / "sweep.json");
   ASSERT_EQ(s["runs"].size(), 2u);
   EXPECT_EQ(s["vary"], json({{"tank.motion.amplitude_deg", {2, 8}}}));
-  EXPECT_EQ(read_json(out / "tank.motion.amplitude_deg=8" / "run.json")["scene"]["tank"]["motion"]["amplitude_deg"], 8);
+  EXPECT_EQ(read_json(out / "tank.motion.amplitude_deg=8" /
+                      "run.json")["scene"]["tank"]["motion"]["amplitude_deg"],
+            8);
   const VideoInfo v = probe_video(out / "video.mp4");
   EXPECT_EQ(v.width, 1280);
   EXPECT_EQ(v.height, 360);
@@ -265,8 +274,10 @@ TEST_F(CompareSweep, SweepAndItsEmittedCommandsGiveTheSameSummary) {
   std::vector<std::string> runs;
   std::string gather;
   for (std::string line; std::getline(cmds, line);) {
-    if (line.rfind("# gather: ", 0) == 0) gather = line.substr(10);
-    else if (!line.empty() && line[0] != '#') runs.push_back(line);
+    if (line.rfind("# gather: ", 0) == 0)
+      gather = line.substr(10);
+    else if (!line.empty() && line[0] != '#')
+      runs.push_back(line);
   }
   ASSERT_EQ(runs.size(), 2u);
   ASSERT_FALSE(gather.empty());

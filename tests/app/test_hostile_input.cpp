@@ -57,7 +57,7 @@ class Hostile : public ::testing::Test {
   Result run(const std::string& text, const std::string& args = "") {
     const fs::path scene = write("scene.json", text);
     return slosh_cmd("run " + quote(scene.string()) + " --no-render --out " +
-                 quote((dir_ / "out").string()) + " " + args);
+                     quote((dir_ / "out").string()) + " " + args);
   }
 
   // exit status 2 and every one of `words` in the message; no run directory
@@ -87,7 +87,7 @@ TEST_F(Hostile, BytesThatAreNotUtf8) {
   refused(run(small().dump(), "--set \"name=$(printf '\\377\\376')\""), {"not UTF-8"});
   const fs::path odd = write(std::string("odd\xff.json"), small().dump());
   const Result r = slosh_cmd("run " + quote(odd.string()) + " --no-render --out " +
-                         quote((dir_ / "out").string()));
+                             quote((dir_ / "out").string()));
   refused(r, {"not valid UTF-8"});
 }
 

@@ -91,7 +91,8 @@ json check_page(const fs::path& page, std::string& console) {
   const auto e = r.output.find("</pre>", b);
   std::string text = r.output.substr(b + open.size(), e - b - open.size());
   // the DOM dump escapes the JSON's quotes and ampersands
-  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{{"&quot;", "\""}, {"&amp;", "&"}}) {
+  for (const auto& [from, to] :
+       std::vector<std::pair<std::string, std::string>>{{"&quot;", "\""}, {"&amp;", "&"}}) {
     for (std::size_t p = text.find(from); p != std::string::npos; p = text.find(from, p + 1))
       text.replace(p, from.size(), to);
   }
@@ -106,15 +107,17 @@ TEST(HtmlPage, RunAndComparePagesLoadInAHeadlessBrowser) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string scenes = std::string(SLOSH_SOURCE_DIR) + "/scenes/";
-  std::ofstream(dir / "tilted.json")
-      << json{{"extends", scenes + "no_baffle.json"}, {"tank", {{"motion", {{"amplitude_deg", 8.0}}}}}}.dump();
+  std::ofstream(dir / "tilted.json") << json{{"extends", scenes + "no_baffle.json"},
+                                             {"tank", {{"motion", {{"amplitude_deg", 8.0}}}}}}
+                                            .dump();
   // rendered runs: each has its own video and plots, the comparison its grid video
-  const Result r = shell::run("cd " + quote(dir.string()) + " && OMP_NUM_THREADS=1 " + quote(SLOSH_BINARY) +
-                              " compare " + quote(scenes + "no_baffle.json") +
-                              " tilted.json --out cmp --jobs 2 --set time.end=0.1 --set resolution.l0=0.008");
+  const Result r =
+      shell::run("cd " + quote(dir.string()) + " && OMP_NUM_THREADS=1 " + quote(SLOSH_BINARY) +
+                 " compare " + quote(scenes + "no_baffle.json") +
+                 " tilted.json --out cmp --jobs 2 --set time.end=0.1 --set resolution.l0=0.008");
   ASSERT_EQ(r.status, 0) << r.output;
   for (const fs::path& page : {dir / "cmp" / "index.html", dir / "cmp" / "no_baffle" / "index.html",
-                              dir / "cmp" / "tilted" / "index.html"}) {
+                               dir / "cmp" / "tilted" / "index.html"}) {
     ASSERT_TRUE(fs::is_regular_file(page)) << page;
     const std::string html = read(page);
     EXPECT_EQ(html.find("http"), std::string::npos) << page << ": no network";
@@ -130,7 +133,8 @@ TEST(HtmlPage, RunAndComparePagesLoadInAHeadlessBrowser) {
     EXPECT_TRUE(console.empty()) << page << ":\n" << console;
   }
   EXPECT_NE(read(dir / "cmp" / "index.html").find("tank.motion.amplitude_deg"), std::string::npos);
-  EXPECT_NE(read(dir / "cmp" / "no_baffle" / "index.html").find("resolution.l0"), std::string::npos);
+  EXPECT_NE(read(dir / "cmp" / "no_baffle" / "index.html").find("resolution.l0"),
+            std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -33,7 +33,8 @@ class LivePage : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("slosh live " + std::string(info->name()) + " " + std::to_string(getpid()));
+    dir_ = fs::temp_directory_path() /
+           ("slosh live " + std::string(info->name()) + " " + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "plots");
     std::ofstream(dir_ / "live.png") << "png";
@@ -57,7 +58,8 @@ class LivePage : public ::testing::Test {
 TEST_F(LivePage, RunningRunReloadsAndShowsTheLatestFrame) {
   const std::string html = page("running", "pending");
   EXPECT_NE(html.find("<meta http-equiv=\"refresh\" content=\"5\">"), std::string::npos) << html;
-  EXPECT_NE(html.find("<img src=\"live.png?v=1234\""), std::string::npos) << html;  // a new URL per update
+  EXPECT_NE(html.find("<img src=\"live.png?v=1234\""), std::string::npos)
+      << html;  // a new URL per update
   EXPECT_NE(html.find("<img src=\"plots/wave.png?v=1234\""), std::string::npos) << html;
   EXPECT_NE(html.find("t = 1.250 of 6.000 s"), std::string::npos) << html;
   EXPECT_EQ(html.find("<video"), std::string::npos);

@@ -44,19 +44,22 @@ class ParaviewScript : public ::testing::Test {
   // a short run with a baffle (solid particles in the snapshots) and a roll
   fs::path make_run() {
     const fs::path run = dir_ / "run";
-    const shell::Result r = shell::run(
-        quote(SLOSH_BINARY) + " run " + quote(std::string(SLOSH_SOURCE_DIR) + "/scenes/baffle_laminar.json") +
-        " --preview --set time.end=0.04 --set render.width=320 --set render.height=180 --no-render --threads 1 --out " +
-        quote(run.string()));
+    const shell::Result r =
+        shell::run(quote(SLOSH_BINARY) + " run " +
+                   quote(std::string(SLOSH_SOURCE_DIR) + "/scenes/baffle_laminar.json") +
+                   " --preview --set time.end=0.04 --set render.width=320 --set render.height=180 "
+                   "--no-render --threads 1 --out " +
+                   quote(run.string()));
     EXPECT_EQ(r.status, 0) << r.output;
     return run;
   }
   // python3 with the stand-in paraview package first on the path, no bytecode in the source tree
   shell::Result python(const std::string& args) {
-    return shell::run("PYTHONDONTWRITEBYTECODE=1 PYTHONPATH=" +
-                      quote((fs::path(SLOSH_SOURCE_DIR) / "tests" / "app" / "paraview_stub").string()) +
-                      " PARAVIEW_STUB_LOG=" + quote((dir_ / "calls.jsonl").string()) + " python3 " +
-                      quote(kScript.string()) + " " + args);
+    return shell::run(
+        "PYTHONDONTWRITEBYTECODE=1 PYTHONPATH=" +
+        quote((fs::path(SLOSH_SOURCE_DIR) / "tests" / "app" / "paraview_stub").string()) +
+        " PARAVIEW_STUB_LOG=" + quote((dir_ / "calls.jsonl").string()) + " python3 " +
+        quote(kScript.string()) + " " + args);
   }
   fs::path dir_;
 };
@@ -64,8 +67,11 @@ class ParaviewScript : public ::testing::Test {
 }  // namespace
 
 TEST_F(ParaviewScript, Compiles) {
-  const shell::Result r = shell::run("python3 -c " + quote("import py_compile, sys; py_compile.compile(sys.argv[1], cfile=sys.argv[2], doraise=True)") +
-                                     " " + quote(kScript.string()) + " " + quote((dir_ / "script.pyc").string()));
+  const shell::Result r =
+      shell::run("python3 -c " +
+                 quote("import py_compile, sys; py_compile.compile(sys.argv[1], cfile=sys.argv[2], "
+                       "doraise=True)") +
+                 " " + quote(kScript.string()) + " " + quote((dir_ / "script.pyc").string()));
   EXPECT_EQ(r.status, 0) << r.output;
 }
 
@@ -92,27 +98,33 @@ TEST_F(ParaviewScript, TheArraysItReadsAreInTheSnapshots) {
 TEST_F(ParaviewScript, BuildsTheFramesPipelineFromARunDirectory) {
   const fs::path run = make_run();
   const fs::path png = dir_ / "view.png";
-  const shell::Result r = python(quote(run.string()) + " --time 0.02 --screenshot " + quote(png.string()));
+  const shell::Result r =
+      python(quote(run.string()) + " --time 0.02 --screenshot " + quote(png.string()));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string calls = read(dir_ / "calls.jsonl");
   EXPECT_NE(calls.find("\"call\": \"PVDReader\""), std::string::npos) << calls;
   EXPECT_NE(calls.find((run / "snapshots" / "particles.pvd").string()), std::string::npos);
   // the lab frame from position_lab, the particles split by kind, coloured as the frames
-  EXPECT_NE(calls.find("\"property\": \"Function\", \"value\": \"position_lab\""), std::string::npos) << calls;
+  EXPECT_NE(calls.find("\"property\": \"Function\", \"value\": \"position_lab\""),
+            std::string::npos)
+      << calls;
   EXPECT_NE(calls.find("\"property\": \"CoordinateResults\", \"value\": 1"), std::string::npos);
   EXPECT_NE(calls.find("[\"POINTS\", \"kind\"]"), std::string::npos);
   EXPECT_NE(calls.find("[\"POINTS\", \"pressure\"]"), std::string::npos);
   EXPECT_NE(calls.find("[\"POINTS\", \"stress\"]"), std::string::npos);
   EXPECT_NE(calls.find("\"call\": \"SaveScreenshot\""), std::string::npos);
   EXPECT_NE(calls.find(png.string()), std::string::npos);
-  EXPECT_NE(calls.find("\"ImageResolution\": [320, 180]"), std::string::npos) << calls;  // run.json's size
+  EXPECT_NE(calls.find("\"ImageResolution\": [320, 180]"), std::string::npos)
+      << calls;  // run.json's size
   // the colour maps span run.json's ranges: viridis from 0 to 1500 Pa, YlOrRd to 100 kPa
-  EXPECT_NE(calls.find("\"property\": \"RGBPoints\", \"value\": [0.0, 0.267004"), std::string::npos);
+  EXPECT_NE(calls.find("\"property\": \"RGBPoints\", \"value\": [0.0, 0.267004"),
+            std::string::npos);
   EXPECT_NE(calls.find("100000.0, 0.50196"), std::string::npos) << calls;
 
   // the tank frame: the stored points, no calculator
   fs::remove(dir_ / "calls.jsonl");
-  ASSERT_EQ(python(quote(run.string()) + " --frame tank --screenshot " + quote(png.string())).status, 0);
+  ASSERT_EQ(
+      python(quote(run.string()) + " --frame tank --screenshot " + quote(png.string())).status, 0);
   EXPECT_EQ(read(dir_ / "calls.jsonl").find("position_lab"), std::string::npos);
 }
 
@@ -127,8 +139,8 @@ namespace {
 
 // the pixels of a PNG as rgb24, decoded by ffmpeg (a dependency of the renderer's videos)
 std::string rgb_pixels(const fs::path& png) {
-  const shell::Result r =
-      shell::run("ffmpeg -v error -i " + quote(png.string()) + " -f rawvideo -pix_fmt rgb24 - 2>/dev/null");
+  const shell::Result r = shell::run("ffmpeg -v error -i " + quote(png.string()) +
+                                     " -f rawvideo -pix_fmt rgb24 - 2>/dev/null");
   return r.status == 0 ? r.output : std::string();
 }
 
@@ -136,7 +148,8 @@ std::string rgb_pixels(const fs::path& png) {
 
 TEST_F(ParaviewScript, DrawsARunInParaView) {
   if (shell::run("command -v pvbatch").status != 0)
-    GTEST_SKIP() << "ParaView not installed (apt-get install paraview python3-paraview xvfb: docs/DEVELOPING.md)";
+    GTEST_SKIP() << "ParaView not installed (apt-get install paraview python3-paraview xvfb: "
+                    "docs/DEVELOPING.md)";
   const bool display = std::getenv("DISPLAY") != nullptr;
   if (!display && shell::run("command -v Xvfb").status != 0)
     GTEST_SKIP() << "no display and no Xvfb (Debian's ParaView draws through X)";
@@ -146,11 +159,14 @@ TEST_F(ParaviewScript, DrawsARunInParaView) {
   if (!display) {
     const int number = 200 + getpid() % 5000;
     const std::string socket = "/tmp/.X11-unix/X" + std::to_string(number);
-    const shell::Result x = shell::run("Xvfb :" + std::to_string(number) +
-                                       " -screen 0 1280x1024x24 -nolisten tcp > /dev/null 2>&1 & echo $!");
+    const shell::Result x =
+        shell::run("Xvfb :" + std::to_string(number) +
+                   " -screen 0 1280x1024x24 -nolisten tcp > /dev/null 2>&1 & echo $!");
     xvfb = static_cast<pid_t>(std::stol(x.output));
     prefix = "DISPLAY=:" + std::to_string(number) + " ";
-    if (shell::run("for i in $(seq 100); do [ -S " + socket + " ] && exit 0; sleep 0.1; done; exit 1").status != 0) {
+    if (shell::run("for i in $(seq 100); do [ -S " + socket +
+                   " ] && exit 0; sleep 0.1; done; exit 1")
+            .status != 0) {
       kill(xvfb, SIGTERM);
       FAIL() << "Xvfb :" << number << " did not start";
     }
@@ -176,8 +192,8 @@ TEST_F(ParaviewScript, DrawsARunInParaView) {
   const char* frames[2] = {"lab", "tank"};
   for (int k = 0; k < 2; ++k) {
     const fs::path png = dir_ / ("pv_" + std::string(frames[k]) + ".png");
-    const shell::Result r =
-        pvbatch(quote(run.string()) + " --time 0.04 --frame " + frames[k] + " --screenshot " + quote(png.string()));
+    const shell::Result r = pvbatch(quote(run.string()) + " --time 0.04 --frame " + frames[k] +
+                                    " --screenshot " + quote(png.string()));
     ASSERT_EQ(r.status, 0) << r.output;
     ASSERT_TRUE(fs::is_regular_file(png)) << r.output;
     image[k] = rgb_pixels(png);
@@ -185,11 +201,15 @@ TEST_F(ParaviewScript, DrawsARunInParaView) {
     // the picture: the light background, grey wall discs and viridis fluid (blue over red)
     std::size_t background = 0, wall = 0, fluid = 0;
     for (std::size_t i = 0; i + 2 < image[k].size(); i += 3) {
-      const int r8 = static_cast<unsigned char>(image[k][i]), g8 = static_cast<unsigned char>(image[k][i + 1]),
+      const int r8 = static_cast<unsigned char>(image[k][i]),
+                g8 = static_cast<unsigned char>(image[k][i + 1]),
                 b8 = static_cast<unsigned char>(image[k][i + 2]);
-      if (r8 > 235 && g8 > 235 && b8 > 235) ++background;
-      else if (std::abs(r8 - 153) < 20 && std::abs(g8 - 153) < 20 && std::abs(b8 - 153) < 20) ++wall;
-      else if (b8 > r8 + 30) ++fluid;
+      if (r8 > 235 && g8 > 235 && b8 > 235)
+        ++background;
+      else if (std::abs(r8 - 153) < 20 && std::abs(g8 - 153) < 20 && std::abs(b8 - 153) < 20)
+        ++wall;
+      else if (b8 > r8 + 30)
+        ++fluid;
     }
     const std::size_t pixels = 320u * 180u;
     EXPECT_GT(background, pixels / 3) << frames[k];

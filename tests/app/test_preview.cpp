@@ -19,7 +19,9 @@ using slosh::app::plan_preview;
 
 namespace {
 
-std::string scene_path(const std::string& name) { return std::string(SLOSH_SOURCE_DIR) + "/scenes/" + name; }
+std::string scene_path(const std::string& name) {
+  return std::string(SLOSH_SOURCE_DIR) + "/scenes/" + name;
+}
 
 // The loaded preview scene: the plan's --set values after the user's, as slosh run applies them.
 slosh::app::LoadedScene preview_of(const std::string& name, std::vector<std::string> sets = {}) {
@@ -58,26 +60,30 @@ TEST(Preview, AThinBaffleTakesTheLargestFactorThatStillHoldsALatticeSite) {
 }
 
 TEST(Preview, FixedStepScalesAndSmallFramesStay) {
-  const slosh::app::PreviewPlan plan = plan_preview(
-      load_scene(scene_path("hydrostatic.json"), {"time.fixed_dt=2e-4", "render.width=320", "render.height=240"}));
+  const slosh::app::PreviewPlan plan =
+      plan_preview(load_scene(scene_path("hydrostatic.json"),
+                              {"time.fixed_dt=2e-4", "render.width=320", "render.height=240"}));
   const json& c = plan.record["changes"];
   EXPECT_DOUBLE_EQ(c["time.fixed_dt"][1].get<double>(), 4e-4);
   EXPECT_FALSE(c.contains("render.width"));
-  const slosh::app::PreviewPlan wide =
-      plan_preview(load_scene(scene_path("hydrostatic.json"), {"render.width=1920", "render.height=1200"}));
-  EXPECT_EQ(wide.record["changes"]["render.height"], json::array({1200, 400}));  // aspect kept, even
+  const slosh::app::PreviewPlan wide = plan_preview(
+      load_scene(scene_path("hydrostatic.json"), {"render.width=1920", "render.height=1200"}));
+  EXPECT_EQ(wide.record["changes"]["render.height"],
+            json::array({1200, 400}));  // aspect kept, even
 }
 
 TEST(Preview, DefaultDirectoryIsBesideTheFullRuns) {
-  EXPECT_EQ(slosh::app::default_preview_dir(load_scene(scene_path("hydrostatic.json"))), "out/hydrostatic-preview");
+  EXPECT_EQ(slosh::app::default_preview_dir(load_scene(scene_path("hydrostatic.json"))),
+            "out/hydrostatic-preview");
 }
 
 TEST(Preview, RunJsonSaysWhatThePreviewChanged) {
-  const fs::path out = fs::temp_directory_path() / ("slosh preview run " + std::to_string(getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("slosh preview run " + std::to_string(getpid()));
   fs::remove_all(out);
-  const shell::Result r = shell::run(shell::quote(SLOSH_BINARY) + " run " + shell::quote(scene_path("hydrostatic.json")) +
-                                     " --preview --set time.end=0.01 --no-render --threads 1 --out " +
-                                     shell::quote(out.string()));
+  const shell::Result r = shell::run(
+      shell::quote(SLOSH_BINARY) + " run " + shell::quote(scene_path("hydrostatic.json")) +
+      " --preview --set time.end=0.01 --no-render --threads 1 --out " + shell::quote(out.string()));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("preview: resolution.l0=0.008"), std::string::npos) << r.output;
   std::ifstream in(out / "run.json");

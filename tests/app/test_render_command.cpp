@@ -12,12 +12,15 @@
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
-using slosh::RenderRequest;
 using slosh::render_settings_from_run_json;
+using slosh::RenderRequest;
 
 json run_json(json render) {
-  json scene = {{"name", "tank A"}, {"tank", {{"width", 0.609}, {"height", 0.345},
-                                                {"motion", {{"amplitude_deg", 4.0}, {"period", 1.4}}}}}};
+  json scene = {{"name", "tank A"},
+                {"tank",
+                 {{"width", 0.609},
+                  {"height", 0.345},
+                  {"motion", {{"amplitude_deg", 4.0}, {"period", 1.4}}}}}};
   if (!render.is_null()) scene["render"] = render;
   return {{"scene", scene}};
 }
@@ -38,8 +41,14 @@ TEST(RenderCommand, DefaultsWhenRenderKeysAreAbsent) {
 }
 
 TEST(RenderCommand, SceneKeysAndCommandLineOverrides) {
-  const json r = {{"field", "speed"}, {"frame", "tank"}, {"width", 640}, {"height", 360}, {"fps", 24},
-                  {"pressure_range", {0, 900}}, {"stress_range", {0, 1e6}}, {"speed_range", {0, 2}}};
+  const json r = {{"field", "speed"},
+                  {"frame", "tank"},
+                  {"width", 640},
+                  {"height", 360},
+                  {"fps", 24},
+                  {"pressure_range", {0, 900}},
+                  {"stress_range", {0, 1e6}},
+                  {"speed_range", {0, 2}}};
   auto s = render_settings_from_run_json(run_json(r));
   EXPECT_EQ(s.field, slosh::render::Field::Speed);
   EXPECT_EQ(s.frame, slosh::render::ViewFrame::Tank);
@@ -65,7 +74,8 @@ TEST(RenderCommand, BadKeysAreNamed) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message({{"stress_range", {5, 1}}}).find("scene.render.stress_range"), std::string::npos);
+  EXPECT_NE(message({{"stress_range", {5, 1}}}).find("scene.render.stress_range"),
+            std::string::npos);
   EXPECT_NE(message({{"width", -3}}).find("scene.render.width"), std::string::npos);
   EXPECT_NE(message({{"field", "vorticity"}}).find("scene.render.field"), std::string::npos);
   RenderRequest req;

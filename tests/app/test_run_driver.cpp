@@ -49,8 +49,8 @@ class ShortRun : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("slosh_run_driver_" + std::string(info->name()) + "_" +
-                                        std::to_string(::getpid()));
+    dir_ = fs::temp_directory_path() /
+           ("slosh_run_driver_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -72,9 +72,12 @@ class ShortRun : public ::testing::Test {
 
 TEST_F(ShortRun, FirstSnapshotCarriesTheHydrostaticPressure) {
   ASSERT_EQ(run("hydrostatic.json", {"time.end=0.002", "output.snapshot_interval=0.001"}), 0);
-  const slosh::Snapshot first = slosh::read_vtp((dir_ / "snapshots" / "particles_000000.vtp").string());
+  const slosh::Snapshot first =
+      slosh::read_vtp((dir_ / "snapshots" / "particles_000000.vtp").string());
   const slosh::ParticleState& s = first.state;
-  const auto fluid = [&](Eigen::Index i) { return s.kind[static_cast<std::size_t>(i)] == slosh::Kind::Fluid; };
+  const auto fluid = [&](Eigen::Index i) {
+    return s.kind[static_cast<std::size_t>(i)] == slosh::Kind::Fluid;
+  };
   double top = 0;
   for (Eigen::Index i = 0; i < s.size(); ++i)
     if (fluid(i)) top = std::max(top, s.x(1, i) + 0.5 * s.spacing[i]);
@@ -88,7 +91,8 @@ TEST_F(ShortRun, FirstSnapshotCarriesTheHydrostaticPressure) {
   EXPECT_LT(worst, 0.01);  // float storage of ~1000 Pa
   EXPECT_GT(p_max, 1000);  // the bottom row: about 1035 Pa, not 0
   // the later snapshots carry what the solver computed
-  const slosh::Snapshot second = slosh::read_vtp((dir_ / "snapshots" / "particles_000001.vtp").string());
+  const slosh::Snapshot second =
+      slosh::read_vtp((dir_ / "snapshots" / "particles_000001.vtp").string());
   EXPECT_GT(second.t, 0);
 }
 
@@ -108,7 +112,8 @@ TEST_F(ShortRun, LiveUpdatesWhileTheRunGoesThenAStillPage) {
     EXPECT_GT(run["timing"]["steps"].get<long>(), 0);
     if (calls == 2) throw std::runtime_error("no OSMesa");  // reported once, the run goes on
   };
-  ASSERT_EQ(run("hydrostatic.json", {"time.end=0.003", "output.snapshot_interval=0.001"}, options), 0);
+  ASSERT_EQ(run("hydrostatic.json", {"time.end=0.003", "output.snapshot_interval=0.001"}, options),
+            0);
   EXPECT_EQ(calls, 2);
   EXPECT_NE(last.find("particles_"), std::string::npos);
   std::ifstream page(dir_ / "index.html");
@@ -117,11 +122,13 @@ TEST_F(ShortRun, LiveUpdatesWhileTheRunGoesThenAStillPage) {
 }
 
 TEST_F(ShortRun, SnapshotsCarryTheBafflesDisplacementAndFluidLoad) {
-  ASSERT_EQ(run("baffle_laminar.json", {"time.end=0.02", "tank.motion=null", "output.snapshot_interval=0.01",
-                                        "resolution.l0=0.008", "solids.0.min=[0.304,0]", "solids.0.max=[0.316,0.0574]",
-                                        "solids.0.spacing_ratio=0.5"}),
+  ASSERT_EQ(run("baffle_laminar.json",
+                {"time.end=0.02", "tank.motion=null", "output.snapshot_interval=0.01",
+                 "resolution.l0=0.008", "solids.0.min=[0.304,0]", "solids.0.max=[0.316,0.0574]",
+                 "solids.0.spacing_ratio=0.5"}),
             0);
-  const slosh::Snapshot last = slosh::read_vtp((dir_ / "snapshots" / "particles_000002.vtp").string());
+  const slosh::Snapshot last =
+      slosh::read_vtp((dir_ / "snapshots" / "particles_000002.vtp").string());
   const slosh::ParticleState& s = last.state;
   ASSERT_EQ(last.displacement.cols(), s.size());
   ASSERT_EQ(last.fluid_load.cols(), s.size());
@@ -140,8 +147,8 @@ TEST_F(ShortRun, SnapshotsCarryTheBafflesDisplacementAndFluidLoad) {
     moved = std::max(moved, last.displacement.col(i).norm());
   }
   EXPECT_GT(solids, 10);
-  EXPECT_GT(moved, 0.0);        // it settles under gravity and the fluid's load
+  EXPECT_GT(moved, 0.0);  // it settles under gravity and the fluid's load
   EXPECT_LT(moved, 1e-3);
-  EXPECT_GT(load.y(), 0.0);     // the still fluid pushes up on the submerged baffle (N/m)
+  EXPECT_GT(load.y(), 0.0);  // the still fluid pushes up on the submerged baffle (N/m)
   EXPECT_LT(std::abs(load.x()), 0.5 * load.y());
 }

@@ -22,7 +22,8 @@ class Loader : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("slosh_loader_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    dir_ = fs::temp_directory_path() /
+           ("slosh_loader_" + std::string(info->name()) + "_" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -181,8 +182,8 @@ TEST_F(Loader, MotionWaveAndEnums) {
   EXPECT_EQ(d.pressure_solver, slosh::PressureSolverKind::Cg);
   ASSERT_TRUE(d.pressure_relaxation_time.has_value());
   EXPECT_EQ(*d.pressure_relaxation_time, 0.004);
-  for (const auto& [name, kind] :
-       {std::pair{"amg", slosh::PressureSolverKind::Amg}, {"cholmod", slosh::PressureSolverKind::Cholmod}}) {
+  for (const auto& [name, kind] : {std::pair{"amg", slosh::PressureSolverKind::Amg},
+                                   {"cholmod", slosh::PressureSolverKind::Cholmod}}) {
     doc["pressure"] = {{"solver", name}};
     EXPECT_EQ(load_scene(write("s.json", doc)).desc.pressure_solver, kind) << name;
   }
@@ -203,7 +204,7 @@ TEST_F(Loader, ExtendsChainOverridesRecursivelyAndReplacesLists) {
   const json& r = scene.resolved;
   EXPECT_EQ(r["name"], "leaf");  // names are not inherited
   EXPECT_FALSE(r.contains("extends"));
-  EXPECT_DOUBLE_EQ(r["tank"]["motion"]["period"].get<double>(), 1.2);        // mid
+  EXPECT_DOUBLE_EQ(r["tank"]["motion"]["period"].get<double>(), 1.2);       // mid
   EXPECT_DOUBLE_EQ(r["tank"]["motion"]["amplitude_deg"].get<double>(), 4);  // base
   EXPECT_DOUBLE_EQ(r["resolution"]["l0"].get<double>(), 0.002);             // mid
   EXPECT_DOUBLE_EQ(r["resolution"]["beta"].get<double>(), 0.95);            // base
@@ -291,8 +292,8 @@ TEST_F(Loader, OutOfRangeNamesFileAndKey) {
             f + ": key \"solids.0.poisson_ratio\": expected a number in [0, 0.5), got 0.7");
 
   const std::vector<std::pair<const char*, json>> cases = {
-      {"/resolution/l0", 0},          {"/fluid/density", -1},   {"/time/end", 0},
-      {"/resolution/beta", 1.2},      {"/time/fixed_dt", -1e-5}, {"/output/probe_interval", 0},
+      {"/resolution/l0", 0},           {"/fluid/density", -1},    {"/time/end", 0},
+      {"/resolution/beta", 1.2},       {"/time/fixed_dt", -1e-5}, {"/output/probe_interval", 0},
       {"/turbulence/filter_width", 0}, {"/render/fps", 0},
   };
   for (const auto& [ptr, value] : cases) {
@@ -301,7 +302,8 @@ TEST_F(Loader, OutOfRangeNamesFileAndKey) {
     const std::string file = write("range.json", d);
     std::string key = std::string(ptr).substr(1);
     std::replace(key.begin(), key.end(), '/', '.');
-    EXPECT_EQ(error_of(file).rfind(file + ": key \"" + key + "\": expected a", 0), 0u) << error_of(file);
+    EXPECT_EQ(error_of(file).rfind(file + ": key \"" + key + "\": expected a", 0), 0u)
+        << error_of(file);
   }
   json bs = minimal();
   bs["solids"] = json::parse(R"([{"min": [0.3, 0], "max": [0.304, 0.05], "break_strain": 0}])");
@@ -354,8 +356,7 @@ TEST_F(Loader, ErrorInBaseNamesTheBaseFile) {
   const std::string b = write("bad_base.json", base);
   const std::string c = write("child.json", json::parse(R"({"extends": "bad_base.json"})"));
   const std::string msg = error_of(c);
-  EXPECT_EQ(msg.rfind(fs::path(b).lexically_normal().string() + ": key \"fluid.viscosity\"", 0),
-            0u)
+  EXPECT_EQ(msg.rfind(fs::path(b).lexically_normal().string() + ": key \"fluid.viscosity\"", 0), 0u)
       << msg;
 }
 
@@ -372,9 +373,9 @@ TEST_F(Loader, SetOverridesNestedKeysListItemsNullAndLists) {
   doc["solids"] = json::parse(R"([{"min": [0.3, 0], "max": [0.304, 0.05], "clamp": ["bottom"]}])");
   const std::string f = write("set.json", doc);
 
-  auto s = load_scene(f, {"time.end=2", "solids.0.youngs_modulus=5e5",
-                          "turbulence.model=smagorinsky", "render.pressure_range=[0,2000]",
-                          "solids.0.break_strain=0.05", "name=renamed"});
+  auto s = load_scene(
+      f, {"time.end=2", "solids.0.youngs_modulus=5e5", "turbulence.model=smagorinsky",
+          "render.pressure_range=[0,2000]", "solids.0.break_strain=0.05", "name=renamed"});
   EXPECT_EQ(s.desc.t_end, 2);
   EXPECT_EQ(s.desc.solids.at(0).youngs_modulus, 5e5);
   EXPECT_EQ(s.desc.turbulence, slosh::TurbulenceModel::Smagorinsky);
@@ -393,7 +394,8 @@ TEST_F(Loader, SetOverridesNestedKeysListItemsNullAndLists) {
   EXPECT_TRUE(s.desc.tank_moving);
   EXPECT_EQ(s.desc.roll_period, 2);
   EXPECT_EQ(s.desc.roll_amplitude_deg, slosh::SceneDesc{}.roll_amplitude_deg);
-  s = load_scene(f, {R"(fluid.surface_wave={"amplitude": 0.001, "mode": 2})", "solids.0.min.0=0.29"});
+  s = load_scene(f,
+                 {R"(fluid.surface_wave={"amplitude": 0.001, "mode": 2})", "solids.0.min.0=0.29"});
   EXPECT_EQ(s.desc.surface_wave_mode, 2);
   EXPECT_DOUBLE_EQ(s.desc.solids.at(0).rect.min.x(), 0.29);
 
@@ -423,8 +425,7 @@ TEST_F(Loader, SetRejectsUnknownPathsAndBadValues) {
   EXPECT_EQ(msg, f + " (--set): key \"solids.0.poisson_ratio\": expected a number in [0, 0.5), "
                      "got 0.7");
   msg = error_of(f, {"time.end=soon"});
-  EXPECT_EQ(msg.rfind(f + " (--set): key \"time.end\": expected a number > 0, got \"soon\"", 0),
-            0u)
+  EXPECT_EQ(msg.rfind(f + " (--set): key \"time.end\": expected a number > 0, got \"soon\"", 0), 0u)
       << msg;
 }
 

@@ -1,7 +1,5 @@
 // The study runner behind the validation tables (app/scene_study.h): its progress reports, the
 // dam-break front comparison and the reference reader.
-#include "scene_study.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "scene_study.h"
 
 namespace {
 
@@ -150,7 +150,8 @@ TEST(SceneStudy, ReadsNamedColumnsAndNamesAMissingOne) {
   const auto path = std::filesystem::temp_directory_path() / "slosh_columns_test.csv";
   {
     std::ofstream f(path);
-    f << "# a comment, with a comma\nt_s,t_star,z_over_L\n0.000,0.0000,1.0000\n0.002,0.0232,1.0003\n";
+    f << "# a comment, with a "
+         "comma\nt_s,t_star,z_over_L\n0.000,0.0000,1.0000\n0.002,0.0232,1.0003\n";
   }
   const auto rows = slosh::app::read_csv_columns(path.string(), "t_star", "z_over_L");
   ASSERT_EQ(rows.size(), 2u);

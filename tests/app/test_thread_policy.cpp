@@ -1,6 +1,6 @@
-#include "thread_policy.h"
-
 #include <gtest/gtest.h>
+
+#include "thread_policy.h"
 
 using slosh::app::threads_for_free_cores;
 

@@ -41,11 +41,13 @@ double mode_shape(double s, double L) {
 // the beam's first-mode frequency, plane strain (E' = E / (1 - nu^2))
 double beam_f1(double E, double nu, double rho, double L, double t) {
   const double Ep = E / (1 - nu * nu);
-  return 1.875104068711961 * 1.875104068711961 / (2 * kPi * L * L) * std::sqrt(Ep * t * t / (12 * rho));
+  return 1.875104068711961 * 1.875104068711961 / (2 * kPi * L * L) *
+         std::sqrt(Ep * t * t / (12 * rho));
 }
 
 // period from the zero crossings of a sampled signal (linear interpolation between samples)
-double period_from_crossings(const std::vector<double>& t, const std::vector<double>& y, int* count) {
+double period_from_crossings(const std::vector<double>& t, const std::vector<double>& y,
+                             int* count) {
   std::vector<double> tc;
   for (std::size_t k = 1; k < y.size(); ++k)
     if ((y[k - 1] < 0) != (y[k] < 0) && y[k - 1] != y[k])
@@ -104,13 +106,13 @@ TEST_P(BaffleVibration, FirstModeFrequencyMatchesPlaneStrainBeam) {
   ElasticSolid solid(d, c.ratio * 0.004);
   double amp = 0;
   const double f = measure_frequency(solid, 0, d.rect.min.y(), L, 0.05, f_beam, 2.2, &amp);
-  std::printf("[baffle] E = %.1e Pa, spacing %.2f mm (%d across): f1 = %.3f Hz, reference %.3f Hz "
-              "(%+.2f %%), tip amplitude %.2f mm\n",
-              c.E, solid.spacing() * 1e3, solid.nx(), f, f_beam, 100 * (f / f_beam - 1), amp * 1e3);
+  std::printf(
+      "[baffle] E = %.1e Pa, spacing %.2f mm (%d across): f1 = %.3f Hz, reference %.3f Hz "
+      "(%+.2f %%), tip amplitude %.2f mm\n",
+      c.E, solid.spacing() * 1e3, solid.nx(), f, f_beam, 100 * (f / f_beam - 1), amp * 1e3);
   EXPECT_NEAR(f, f_beam, 0.05 * f_beam);
   report_case(4, std::abs(f / f_beam - 1) < 0.05, "%s, E = %.0f MPa, %d across: f1 %+.2f %%",
-              integrator_name(d.integrator).c_str(), c.E / 1e6,
-              solid.nx(), 100 * (f / f_beam - 1));
+              integrator_name(d.integrator).c_str(), c.E / 1e6, solid.nx(), 100 * (f / f_beam - 1));
 }
 
 INSTANTIATE_TEST_SUITE_P(Resolutions, BaffleVibration,
@@ -152,22 +154,23 @@ TEST_P(BaffleStatics, DeflectionUnderUniformPressure) {
     prev = delta;
     delta = solid.tip_position().x() - tip0.x();
   }
-  std::printf("[statics] spacing %.2f mm: tip deflection %.4f mm for %.0f Pa, reference %.4f mm "
-              "(%+.2f %%), last change %.1e mm\n",
-              solid.spacing() * 1e3, delta * 1e3, dp, delta_ref * 1e3,
-              100 * (delta / delta_ref - 1), (delta - prev) * 1e3);
+  std::printf(
+      "[statics] spacing %.2f mm: tip deflection %.4f mm for %.0f Pa, reference %.4f mm "
+      "(%+.2f %%), last change %.1e mm\n",
+      solid.spacing() * 1e3, delta * 1e3, dp, delta_ref * 1e3, 100 * (delta / delta_ref - 1),
+      (delta - prev) * 1e3);
   EXPECT_LT(std::abs(delta - prev), 1e-3 * delta_ref);  // at rest
   EXPECT_NEAR(delta, delta_ref, 0.05 * delta_ref);
   report_case(5, std::abs(delta / delta_ref - 1) < 0.05, "%s, %d across: %+.2f %%",
-              integrator_name(d.integrator).c_str(),
-              solid.nx(), 100 * (delta / delta_ref - 1));
+              integrator_name(d.integrator).c_str(), solid.nx(), 100 * (delta / delta_ref - 1));
 }
 
 INSTANTIATE_TEST_SUITE_P(SpacingRatios, BaffleStatics,
                          ::testing::Combine(::testing::Values(0.25, 1.0 / 3), kIntegrators),
                          [](const auto& pi) {
                            return "across" +
-                                  std::to_string(static_cast<int>(std::lround(1.0 / std::get<0>(pi.param)))) +
+                                  std::to_string(
+                                      static_cast<int>(std::lround(1.0 / std::get<0>(pi.param)))) +
                                   "_" + integrator_name(std::get<1>(pi.param));
                          });
 
@@ -195,14 +198,13 @@ TEST_P(SolidDynamics, GrayMonaghanSwiftOscillatingPlate) {
   double amp = 0;
   const double f = measure_frequency(solid, 1, d.rect.min.x(), L, Vf * c0, 1 / T_ref, 1.6, &amp);
   const double T = 1 / f;
-  std::printf("[plate] spacing %.2f mm: period %.4f s, reference %.4f s (%+.2f %%); tip amplitude "
-              "%.3f mm, reference %.3f mm\n",
-              solid.spacing() * 1e3, T, T_ref, 100 * (T / T_ref - 1), amp * 1e3,
-              Vf * c0 / omega * 1e3);
+  std::printf(
+      "[plate] spacing %.2f mm: period %.4f s, reference %.4f s (%+.2f %%); tip amplitude "
+      "%.3f mm, reference %.3f mm\n",
+      solid.spacing() * 1e3, T, T_ref, 100 * (T / T_ref - 1), amp * 1e3, Vf * c0 / omega * 1e3);
   EXPECT_NEAR(T, T_ref, 0.03 * T_ref);
   report_case(7, std::abs(T / T_ref - 1) < 0.03, "%s: period %+.2f %%",
-              integrator_name(d.integrator).c_str(),
-              100 * (T / T_ref - 1));
+              integrator_name(d.integrator).c_str(), 100 * (T / T_ref - 1));
 }
 
 // Damage (paper Sec. 3.5, VALIDATION 13 without the fluid): the soft baffle (E = 5e5 Pa,
@@ -242,9 +244,10 @@ TEST_P(SolidDamage, SoftBaffleBreaksAtTheClampAndStaysBounded) {
     ASSERT_TRUE(solid.x().allFinite()) << "t = " << time;
   }
   const double vmax = solid.v().colwise().norm().maxCoeff();
-  std::printf("[damage] first break at t = %.3f s (load %.1f Pa) in particle row %d; %d bonds broken "
-              "0.1 s later, max speed %.2f m/s; max (kinetic + elastic energy) / work of the load %.4f\n",
-              t_break, rate * t_break, first_row, solid.broken_bonds(), vmax, worst);
+  std::printf(
+      "[damage] first break at t = %.3f s (load %.1f Pa) in particle row %d; %d bonds broken "
+      "0.1 s later, max speed %.2f m/s; max (kinetic + elastic energy) / work of the load %.4f\n",
+      t_break, rate * t_break, first_row, solid.broken_bonds(), vmax, worst);
   ASSERT_GT(t_break, 0);
   EXPECT_LE(first_row, 1);
   EXPECT_GT(solid.broken_bonds(), 10);

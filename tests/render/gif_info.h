@@ -12,10 +12,10 @@ namespace gif_test {
 
 struct GifInfo {
   bool valid = false;
-  int width = 0, height = 0;     // logical screen, pixels
-  int frames = 0;                // image descriptors
-  std::vector<int> delays_cs;    // per graphic control extension, centiseconds
-  bool loops = false;            // NETSCAPE2.0 application extension present
+  int width = 0, height = 0;   // logical screen, pixels
+  int frames = 0;              // image descriptors
+  std::vector<int> delays_cs;  // per graphic control extension, centiseconds
+  bool loops = false;          // NETSCAPE2.0 application extension present
 };
 
 inline GifInfo read_gif_info(const std::string& path) {

@@ -56,7 +56,8 @@ TEST(ColorMap, ClampsOutsideTheRangeAndNaN) {
   expect_rgb(sample(ColorMap::Viridis, -3.0), 0.267004f, 0.004874f, 0.329415f, 1e-6f);
   expect_rgb(sample(ColorMap::Viridis, 7.0), 0.993248f, 0.906157f, 0.143936f, 1e-6f);
   expect_rgb(sample(ColorMap::Viridis, std::nan("")), 0.267004f, 0.004874f, 0.329415f, 1e-6f);
-  expect_rgb(map_value(ColorMap::Viridis, 3000.0, 0.0, 1500.0), 0.993248f, 0.906157f, 0.143936f, 1e-6f);
+  expect_rgb(map_value(ColorMap::Viridis, 3000.0, 0.0, 1500.0), 0.993248f, 0.906157f, 0.143936f,
+             1e-6f);
 }
 
 TEST(ColorMap, LightnessRisesMonotonically) {

@@ -63,18 +63,18 @@ RenderSettings small_settings(ViewFrame frame, Field field) {
   for (int k = 0; k < 3; ++k)
     if (std::abs(px[k] - want[k]) > 1.01f)
       return ::testing::AssertionFailure()
-             << "pixel " << x << "," << y << " is (" << int(px[0]) << "," << int(px[1]) << "," << int(px[2])
-             << "), expected (" << want[0] << "," << want[1] << "," << want[2] << ")";
+             << "pixel " << x << "," << y << " is (" << int(px[0]) << "," << int(px[1]) << ","
+             << int(px[2]) << "), expected (" << want[0] << "," << want[1] << "," << want[2] << ")";
   return ::testing::AssertionSuccess();
 }
 
 const std::vector<Spot> kSpots = {
-    {0.025, 0.05, Kind::Fluid, 750, 0, 0.25},   // mid of the pressure range
-    {0.075, 0.05, Kind::Fluid, 1500, 0, 0.5},   // top of it
-    {0.025, 0.08, Kind::Solid, 0, 1e5, 0.0},    // top of the stress range
-    {0.075, 0.08, Kind::Solid, 0, 0, 0.0, 1},   // broken bond marker around it
+    {0.025, 0.05, Kind::Fluid, 750, 0, 0.25},  // mid of the pressure range
+    {0.075, 0.05, Kind::Fluid, 1500, 0, 0.5},  // top of it
+    {0.025, 0.08, Kind::Solid, 0, 1e5, 0.0},   // top of the stress range
+    {0.075, 0.08, Kind::Solid, 0, 0, 0.0, 1},  // broken bond marker around it
     {0.050, 0.02, Kind::Wall},
-    {0.050, 0.05, Kind::Dummy},                 // not drawn
+    {0.050, 0.05, Kind::Dummy},  // not drawn
 };
 
 TEST(Frame, PressureColoursAtParticleCentresAndBackgroundElsewhere) {
@@ -142,7 +142,8 @@ std::pair<std::uint32_t, std::uint32_t> png_size(const std::string& path) {
   EXPECT_EQ(std::string(reinterpret_cast<char*>(h) + 1, 3), "PNG");
   EXPECT_EQ(std::string(reinterpret_cast<char*>(h) + 12, 4), "IHDR");
   const auto be32 = [&](int o) {
-    return (std::uint32_t(h[o]) << 24) | (std::uint32_t(h[o + 1]) << 16) | (std::uint32_t(h[o + 2]) << 8) | h[o + 3];
+    return (std::uint32_t(h[o]) << 24) | (std::uint32_t(h[o + 1]) << 16) |
+           (std::uint32_t(h[o + 2]) << 8) | h[o + 3];
   };
   return {be32(16), be32(20)};
 }

@@ -1,10 +1,9 @@
 // Whole run directories: frames, plots and the video (checked with ffprobe), a directory name with
 // spaces, quotes and "$(...)", a missing or failing ffmpeg, and missing inputs.
+#include <fcntl.h>
 #include <gtest/gtest.h>
-
 #include <spawn.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -12,10 +11,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "probe_table.h"
-#include "grid_video.h"
-#include "run_renderer.h"
 #include "gif_info.h"
+#include "grid_video.h"
+#include "probe_table.h"
+#include "run_renderer.h"
 #include "tiny_run.h"
 
 extern char** environ;
@@ -32,7 +31,8 @@ std::pair<int, std::string> run(const std::vector<std::string>& args, const std:
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_file.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = 0;
   const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
@@ -86,7 +86,9 @@ TEST(RunRender, StrangeDirectoryNameRendersFramesPlotsAndVideo) {
   EXPECT_EQ(res.frames, 4);
   EXPECT_EQ(last_done, 4);
   EXPECT_EQ(last_total, 4);
-  for (int i = 0; i < 4; ++i) EXPECT_TRUE(fs::exists(fs::path(dir) / "frames" / ("frame_00000" + std::to_string(i) + ".png")));
+  for (int i = 0; i < 4; ++i)
+    EXPECT_TRUE(
+        fs::exists(fs::path(dir) / "frames" / ("frame_00000" + std::to_string(i) + ".png")));
   EXPECT_TRUE(fs::exists(fs::path(dir) / "video.mp4"));
   EXPECT_GT(fs::file_size(fs::path(dir) / "video.mp4"), 0u);
   EXPECT_TRUE(fs::exists(fs::path(dir) / "plots" / "tip.png"));
@@ -96,10 +98,11 @@ TEST(RunRender, StrangeDirectoryNameRendersFramesPlotsAndVideo) {
   EXPECT_FALSE(fs::exists(fs::path(dir) / "pwned"));
 
   if (!have("ffprobe")) GTEST_SKIP() << "ffprobe not installed";
-  const auto [rc, out] = run({"ffprobe", "-v", "error", "-select_streams", "v:0", "-count_frames", "-show_entries",
-                              "stream=codec_name,nb_read_frames,width,height,pix_fmt", "-of", "default=nw=1",
-                              "file:" + dir + "/video.mp4"},
-                             dir + "/ffprobe.txt");
+  const auto [rc, out] =
+      run({"ffprobe", "-v", "error", "-select_streams", "v:0", "-count_frames", "-show_entries",
+           "stream=codec_name,nb_read_frames,width,height,pix_fmt", "-of", "default=nw=1",
+           "file:" + dir + "/video.mp4"},
+          dir + "/ffprobe.txt");
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("codec_name=h264"), std::string::npos) << out;
   EXPECT_NE(out.find("nb_read_frames=4"), std::string::npos) << out;
@@ -219,7 +222,8 @@ TEST(RunRender, SnapshotWithANonFinitePositionReturns2NamingTheParticle) {
 TEST(ProbeTable, ReadsColumnsWithEmptyCells) {
   const slosh::testing::ScopedDir tmp("csv");
   const std::string dir = tmp.path();
-  std::ofstream(dir + "/probes.csv") << "t,roll_deg,tip_dx,wave_right\n0,0,,0.001\n0.1,1.5,,0.002\n";
+  std::ofstream(dir + "/probes.csv")
+      << "t,roll_deg,tip_dx,wave_right\n0,0,,0.001\n0.1,1.5,,0.002\n";
   const ProbeTable t = read_probe_csv(dir + "/probes.csv");
   ASSERT_EQ(t.rows(), 2u);
   EXPECT_DOUBLE_EQ((*t.column("roll_deg"))[1], 1.5);
@@ -241,7 +245,8 @@ TEST(ProbePlots, OnePngPerProbeWithValues) {
   probes.names = {"t", "tip_dx", "wave_right", "p_right"};
   const double nan = std::nan("");
   probes.columns = {{0, 0.1, 0.2}, {nan, nan, nan}, {0, 0.01, 0.02}, {1000, 1010, 990}};
-  const std::vector<std::string> files = write_probe_plots(probes, tmp.path() + "/plots", "no solid", 600, 300);
+  const std::vector<std::string> files =
+      write_probe_plots(probes, tmp.path() + "/plots", "no solid", 600, 300);
   ASSERT_EQ(files.size(), 2u);  // wave and pressure; no tip without a solid
   EXPECT_TRUE(fs::exists(tmp.path() + "/plots/wave.png"));
   EXPECT_TRUE(fs::exists(tmp.path() + "/plots/pressure.png"));

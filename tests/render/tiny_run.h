@@ -1,6 +1,7 @@
 // Builds a small run directory by hand (run.json, probes.csv, snapshots) for the render tests.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -9,8 +10,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "snapshot.h"
 
@@ -47,8 +46,9 @@ inline Snapshot tiny_snapshot(double t, double roll_deg) {
 }
 
 // Writes run.json, probes.csv and `frames` snapshots 0.1 s apart into dir (created). Returns dir.
-inline std::string make_tiny_run(const std::string& dir, int frames, const std::string& render_json =
-                                     R"({"width": 320, "height": 180, "fps": 10})") {
+inline std::string make_tiny_run(
+    const std::string& dir, int frames,
+    const std::string& render_json = R"({"width": 320, "height": 180, "fps": 10})") {
   namespace fs = std::filesystem;
   fs::create_directories(fs::path(dir) / "snapshots");
   std::ofstream(fs::path(dir) / "run.json")
@@ -66,7 +66,8 @@ inline std::string make_tiny_run(const std::string& dir, int frames, const std::
   for (int f = 0; f < frames; ++f) {
     const double t = 0.1 * f;
     const std::string name = "particles_" + std::to_string(f) + ".vtp";
-    write_vtp((fs::path(dir) / "snapshots" / name).string(), tiny_snapshot(t, 10 * std::sin(6.28 * t)));
+    write_vtp((fs::path(dir) / "snapshots" / name).string(),
+              tiny_snapshot(t, 10 * std::sin(6.28 * t)));
     entries.push_back({t, name});
   }
   write_pvd((fs::path(dir) / "snapshots" / "particles.pvd").string(), entries);
@@ -78,7 +79,8 @@ inline std::string make_tiny_run(const std::string& dir, int frames, const std::
 class ScopedDir {
  public:
   explicit ScopedDir(const std::string& name)
-      : root_(std::filesystem::temp_directory_path() / ("slosh_render_test_" + std::to_string(::getpid()))),
+      : root_(std::filesystem::temp_directory_path() /
+              ("slosh_render_test_" + std::to_string(::getpid()))),
         path_(root_ / name) {
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);

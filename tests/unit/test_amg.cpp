@@ -149,7 +149,8 @@ TEST(Amg, ReusedHierarchyStillConverges) {
 }
 
 TEST(Amg, ResultIsBitwiseTheSameOnOneAndTwoThreads) {
-  const Eigen::SparseMatrix<double> A = lattice_laplacian(72);  // 5184 rows: the sweeps and products run on the threads
+  const Eigen::SparseMatrix<double> A =
+      lattice_laplacian(72);  // 5184 rows: the sweeps and products run on the threads
   const Eigen::VectorXd b = random_vector(A.rows(), 7);
   const int before = omp_get_max_threads();
   Eigen::VectorXd x1, x2;

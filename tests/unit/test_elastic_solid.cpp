@@ -17,7 +17,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double max_abs_acc(const Eigen::Matrix2Xd& a) { return a.colwise().norm().maxCoeff(); }
+double max_abs_acc(const Eigen::Matrix2Xd& a) {
+  return a.colwise().norm().maxCoeff();
+}
 
 // acceleration scale of an O(1) strain: E / (rho spacing)
 double acc_scale(const ElasticSolid& s, const SolidDesc& d) {
@@ -35,7 +37,7 @@ TEST(ElasticSolid, LatticeAndConstants) {
   EXPECT_NEAR(s.particle_mass(), d.density * s.particle_volume(), 1e-15);
   const double nu = d.poisson_ratio, E = d.youngs_modulus;
   EXPECT_NEAR(s.lame_lambda(), E * nu / ((1 + nu) * (1 - 2 * nu)), 1e-6);  // Eq. 15
-  EXPECT_NEAR(s.lame_mu(), E / (2 * (1 + nu)), 1e-6);                    // Eq. 16
+  EXPECT_NEAR(s.lame_mu(), E / (2 * (1 + nu)), 1e-6);                      // Eq. 16
   // free particles inside the rectangle, clamp particles outside it, below the clamped side
   for (Eigen::Index i = 0; i < s.size(); ++i) {
     EXPECT_GT(s.x0()(1, i), d.rect.min.y());
@@ -253,8 +255,7 @@ TEST_P(PulledBar, BreaksAtBreakStrainAndStaysFinite) {
   for (; steps < 200000 / per_step && strain_at_break < 0; ++steps) {
     const double traction = rate * steps * h;
     for (Eigen::Index i = 0; i < s.size(); ++i)
-      if (s.x0()(0, i) > d.rect.max.x() - s.dx())
-        a(0, i) = traction * s.dy() / s.particle_mass();
+      if (s.x0()(0, i) > d.rect.max.x() - s.dx()) a(0, i) = traction * s.dy() / s.particle_mass();
     prev_max = s.max_bond_strain();
     ASSERT_EQ(s.broken_bonds(), 0);
     s.advance(h, a);
@@ -262,9 +263,10 @@ TEST_P(PulledBar, BreaksAtBreakStrainAndStaysFinite) {
   }
   // the broken bond's strain at its last intact sub-step was just below the limit; one sub-step
   // moves it past 0.05 by a tiny amount
-  std::printf("[break] pulled bar: max bond strain %.5f one sub-step before the first break, "
-              "%d bonds broke\n",
-              strain_at_break, s.broken_bonds());
+  std::printf(
+      "[break] pulled bar: max bond strain %.5f one sub-step before the first break, "
+      "%d bonds broke\n",
+      strain_at_break, s.broken_bonds());
   ASSERT_GT(strain_at_break, 0);
   EXPECT_NEAR(strain_at_break, 0.05, 0.02 * 0.05);
   EXPECT_LT(strain_at_break, 0.05);
@@ -325,8 +327,8 @@ TEST(ElasticSolid, SubStepsOnATeamAreBitwiseTheOneThreadSubSteps) {
   EXPECT_EQ(one_i.broken_bonds(), team_i.broken_bonds());
   EXPECT_TRUE(one_i.x() == team_i.x());
   EXPECT_TRUE(one_i.v() == team_i.v());
-  std::printf("[team] %d bonds broken, %ld piece contacts, %ld wall contacts\n",
-              one.broken_bonds(), one.piece_contacts(), one.wall_contacts());
+  std::printf("[team] %d bonds broken, %ld piece contacts, %ld wall contacts\n", one.broken_bonds(),
+              one.piece_contacts(), one.wall_contacts());
   ASSERT_GT(one.broken_bonds(), 0) << "the test means to cover broken bonds too";
   EXPECT_GT(one.piece_contacts(), 0);
   EXPECT_EQ(one.broken_bonds(), team.broken_bonds());
@@ -347,7 +349,6 @@ TEST(ElasticSolid, TipPositionFollowsABentBaffle) {
   EXPECT_NEAR(s.tip_position().x() - s.tip_rest_position().x(), g * 0.0574, 1e-12);
   EXPECT_NEAR(s.tip_position().y() - s.tip_rest_position().y(), 0.0, 1e-12);
 }
-
 
 // The health check the time step runs on every solid (Simulation fails with its message).
 TEST(ElasticSolid, StateProblemNamesNonFiniteFastOrEscapedParticles) {

@@ -123,7 +123,8 @@ TEST(NeighbourList, SkinKeepsTheListExactUntilAParticleMovedHalfOfIt) {
   // searched place: pairs come into range, yet no search is due
   for (int round = 0; round < 3; ++round) {
     for (int i = 0; i < count; ++i)
-      x.col(i) = x_built.col(i) + (0.15 * (round + 1) * skin) * Eigen::Vector2d(step(rng), step(rng)) / std::sqrt(2.0);
+      x.col(i) = x_built.col(i) + (0.15 * (round + 1) * skin) *
+                                      Eigen::Vector2d(step(rng), step(rng)) / std::sqrt(2.0);
     EXPECT_FALSE(nl.update(x)) << "searched at round " << round;
     expect_exact("refreshed");
   }

@@ -27,13 +27,13 @@ TEST(SolidWallContact, PutsParticlesBackOnThePlaneAndReflectsTheNormalVelocity) 
   v << -2.0, 0.3, 1.0,  //
       0.4, -1.0, -0.1;
   EXPECT_EQ(apply_wall_contact(c, x, v), 3);
-  EXPECT_DOUBLE_EQ(x(0, 0), 0.01);   // left face
-  EXPECT_DOUBLE_EQ(v(0, 0), 1.0);    // -e v_n
-  EXPECT_DOUBLE_EQ(v(1, 0), 0.4);    // tangential kept
-  EXPECT_DOUBLE_EQ(x(1, 1), 0.01);   // floor
+  EXPECT_DOUBLE_EQ(x(0, 0), 0.01);  // left face
+  EXPECT_DOUBLE_EQ(v(0, 0), 1.0);   // -e v_n
+  EXPECT_DOUBLE_EQ(v(1, 0), 0.4);   // tangential kept
+  EXPECT_DOUBLE_EQ(x(1, 1), 0.01);  // floor
   EXPECT_DOUBLE_EQ(v(1, 1), 0.5);
   EXPECT_DOUBLE_EQ(v(0, 1), 0.3);
-  EXPECT_DOUBLE_EQ(x(0, 2), 0.99);   // right face
+  EXPECT_DOUBLE_EQ(x(0, 2), 0.99);  // right face
   EXPECT_DOUBLE_EQ(v(0, 2), -0.5);
   // a particle already on its way out of the wall keeps its velocity
   x(0, 0) = -0.1;
@@ -85,8 +85,10 @@ TEST(SolidWallContact, ThrownBlockStaysInsideAndBouncesBack) {
   double esc_free = 0, vx_free = 0, esc = 0, vx = 0;
   run(false, esc_free, vx_free);
   run(true, esc, vx);
-  std::printf("[wall contact] thrown block: without contact %.1f mm past the wall, with contact "
-              "%.3f mm; mean vx after 30 ms %.2f m/s\n", 1e3 * esc_free, 1e3 * esc, vx);
+  std::printf(
+      "[wall contact] thrown block: without contact %.1f mm past the wall, with contact "
+      "%.3f mm; mean vx after 30 ms %.2f m/s\n",
+      1e3 * esc_free, 1e3 * esc, vx);
   EXPECT_GT(esc_free, 0.01) << "the throw does not reach the wall: the test proves nothing";
   EXPECT_LE(esc, 0.0);
   EXPECT_LT(vx, 0.0) << "the block did not come back from the wall";
@@ -109,9 +111,10 @@ TEST(SolidWallContact, DroppedBlockLandsAndStaysAboveTheFloor) {
     lowest = std::min(lowest, b.x().row(1).minCoeff());
     if (s >= 100) highest_late = std::max(highest_late, b.x().row(1).minCoeff());
   }
-  std::printf("[wall contact] dropped block: lowest particle %.4f mm (plane %.4f mm), highest "
-              "lowest-row after 0.1 s %.3f mm (dropped from %.3f mm)\n",
-              1e3 * lowest, 1e3 * gap, 1e3 * highest_late, 1e3 * y_rest);
+  std::printf(
+      "[wall contact] dropped block: lowest particle %.4f mm (plane %.4f mm), highest "
+      "lowest-row after 0.1 s %.3f mm (dropped from %.3f mm)\n",
+      1e3 * lowest, 1e3 * gap, 1e3 * highest_late, 1e3 * y_rest);
   EXPECT_GE(lowest, gap);
   EXPECT_LT(highest_late, 0.5 * y_rest) << "still bouncing (or never fell)";
 }

@@ -35,9 +35,10 @@ TEST(CoupledStudies, ImprovedPressureEquationHalvesTheWallPressureNoise) {
       until, a, b, b / a);
   ASSERT_GT(a, 0);
   EXPECT_GE(b / a, 2.0);
-  report_case(12, b / a >= 2.0,
-              "p_right noise Eq. 8 as printed / Eq. 34 = %.2f at dt = 2e-4 s (%.1f against %.1f Pa)",
-              b / a, b, a);
+  report_case(
+      12, b / a >= 2.0,
+      "p_right noise Eq. 8 as printed / Eq. 34 = %.2f at dt = 2e-4 s (%.1f against %.1f Pa)", b / a,
+      b, a);
 }
 
 TEST(CoupledStudies, SoftBaffleBreaksAtTheClampAndItsFreeEndDrops) {
@@ -58,12 +59,12 @@ TEST(CoupledStudies, SoftBaffleBreaksAtTheClampAndItsFreeEndDrops) {
   EXPECT_LE(r.solid_escape, 0.0);
   // collapse: the free end comes down by more than a tenth of the baffle's height
   EXPECT_LT(lowest_dy, -0.1 * r.baffle_height);
-  report_case(13,
-              r.first_break_height < 2 * l0 && r.solid_escape <= 0.0 &&
-                  lowest_dy < -0.1 * r.baffle_height,
-              "first break %.1f mm above the clamp at t = %.3f s, the free end down %.1f mm, "
-              "nothing out of the tank",
-              1e3 * r.first_break_height, r.first_break_t, -1e3 * lowest_dy);
+  report_case(
+      13,
+      r.first_break_height < 2 * l0 && r.solid_escape <= 0.0 && lowest_dy < -0.1 * r.baffle_height,
+      "first break %.1f mm above the clamp at t = %.3f s, the free end down %.1f mm, "
+      "nothing out of the tank",
+      1e3 * r.first_break_height, r.first_break_t, -1e3 * lowest_dy);
 }
 
 // Issue 5: the paper's baffle (E = 4 MPa) with break_strain 0.05 survives in the paper. Here it

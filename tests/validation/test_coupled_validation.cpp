@@ -18,8 +18,8 @@
 namespace slosh {
 namespace {
 
-constexpr double kEnd = 7.0;       // s simulated
-constexpr double kStartup = 2.8;   // s: two excitation cycles
+constexpr double kEnd = 7.0;      // s simulated
+constexpr double kStartup = 2.8;  // s: two excitation cycles
 
 struct BenchmarkRun {
   std::string failure;
@@ -27,8 +27,7 @@ struct BenchmarkRun {
 };
 
 BenchmarkRun run(const std::string& file) {
-  const SceneDesc sc =
-      app::load_scene(std::string(SLOSH_SOURCE_DIR) + "/scenes/" + file, {}).desc;
+  const SceneDesc sc = app::load_scene(std::string(SLOSH_SOURCE_DIR) + "/scenes/" + file, {}).desc;
   Simulation sim(sc);
   BenchmarkRun r;
   try {
@@ -50,10 +49,11 @@ TEST(CoupledValidation, BaffleTipFollowsTheRollAndLowersTheWave) {
   const Series tip = baffle.tip_dx.after(kStartup);
   const double amplitude = half_range(tip), centre = mean(tip);
   const double f_roll = 1 / 1.4, peak = spectral_peak(tip, 0.2, 3.0);
-  std::printf("[coupled] tip_dx after %.1f s: amplitude %.2f mm (%.2f mm at the roll's "
-              "frequency), mean %+.2f mm, spectral peak %.4f Hz (roll %.4f Hz, %+.2f %%)\n",
-              kStartup, 1e3 * amplitude, 1e3 * harmonic_amplitude(tip, f_roll), 1e3 * centre, peak,
-              f_roll, 100 * (peak / f_roll - 1));
+  std::printf(
+      "[coupled] tip_dx after %.1f s: amplitude %.2f mm (%.2f mm at the roll's "
+      "frequency), mean %+.2f mm, spectral peak %.4f Hz (roll %.4f Hz, %+.2f %%)\n",
+      kStartup, 1e3 * amplitude, 1e3 * harmonic_amplitude(tip, f_roll), 1e3 * centre, peak, f_roll,
+      100 * (peak / f_roll - 1));
   EXPECT_NEAR(peak, f_roll, 0.02 * f_roll);
   // order 10 mm: linear potential theory's 12-20 mm overpredicts; 1 mm or 50 mm would be a bug
   EXPECT_GT(amplitude, 0.005);
@@ -70,9 +70,10 @@ TEST(CoupledValidation, BaffleTipFollowsTheRollAndLowersTheWave) {
   ASSERT_EQ(open.failure, "");
   const double h_baffle = half_range(baffle.wave_right.after(kStartup));
   const double h_open = half_range(open.wave_right.after(kStartup));
-  std::printf("[coupled] right-wall wave height (half range after %.1f s): %.1f mm with the "
-              "baffle, %.1f mm without\n",
-              kStartup, 1e3 * h_baffle, 1e3 * h_open);
+  std::printf(
+      "[coupled] right-wall wave height (half range after %.1f s): %.1f mm with the "
+      "baffle, %.1f mm without\n",
+      kStartup, 1e3 * h_baffle, 1e3 * h_open);
   EXPECT_LT(h_baffle, h_open);
   report_case(11, h_baffle < h_open,
               "right-wall wave half range %.1f mm with the baffle, %.1f mm without (%.0f-%.0f s)",

@@ -34,8 +34,8 @@ TEST(FluidPhysics, DamBreakFrontWithinSixPercentOfTheInstantReleaseVof) {
   ASSERT_GE(c.points.size(), 100u) << "the VOF rows up to t* = 2.5 expected";
   double worst = 0;
   for (const auto& p : c.points) {
-    EXPECT_NEAR(p.error(), 0.0, 0.06) << "t* = " << p.t_star << ": z/L " << p.z << ", VOF "
-                                      << p.z_ref;
+    EXPECT_NEAR(p.error(), 0.0, 0.06)
+        << "t* = " << p.t_star << ": z/L " << p.z << ", VOF " << p.z_ref;
     if (std::abs(p.error()) > std::abs(worst)) worst = p.error();
   }
   std::printf("largest difference from the VOF front up to t* = 2.5: %+.1f %%\n", 100 * worst);
