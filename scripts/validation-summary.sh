@@ -60,15 +60,9 @@ echo "$table"
 [ -z "${FAST:-}" ] || exit "$status"
 
 # replace the marked table in each file
+source scripts/replace-marked.sh
 for file in VALIDATION.md README.md; do
-  begin='<!-- summary:begin (scripts/validation-summary.sh) -->'
-  end='<!-- summary:end -->'
-  grep -qF "$begin" "$file" && grep -qF "$end" "$file" || { echo "markers missing in $file" >&2; exit 1; }
-  {
-    sed -n "1,/^${begin//\//\\/}\$/p" "$file"
-    printf '%s\n' "$table"
-    sed -n "/^${end}\$/,\$p" "$file"
-  } > "$file.tmp"
-  mv "$file.tmp" "$file"
+  replace_marked "$file" '<!-- summary:begin (scripts/validation-summary.sh) -->' \
+    '<!-- summary:end -->' "$table"
 done
 exit "$status"
