@@ -3,6 +3,7 @@ add_library(slosh_sim_fluid STATIC
   collision.cpp
   ic_preconditioner.cpp
   mps_operators.cpp
+  pcg.cpp
   pressure_poisson.cpp
   pressure_solver.cpp
   smagorinsky.cpp)

@@ -10,37 +10,9 @@ namespace {
 
 // Loops over at least this many rows run on the threads; below it the fork costs more.
 constexpr int kParallelRows = 4096;
-// Dot products sum fixed chunks of this many rows, then the chunks in order.
-constexpr int kDotChunk = 1024;
 
 int block_count(int rows) {
   return std::clamp(rows / 1024, 1, 64);
-}
-
-double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  const int n = static_cast<int>(a.size());
-  const int chunks = (n + kDotChunk - 1) / kDotChunk;
-  std::vector<double> part(static_cast<std::size_t>(chunks), 0.0);
-#pragma omp parallel for schedule(static) if (n >= kParallelRows)
-  for (int c = 0; c < chunks; ++c) {
-    const int lo = c * kDotChunk, hi = std::min(n, lo + kDotChunk);
-    double s = 0;
-    for (int i = lo; i < hi; ++i) s += a[i] * b[i];
-    part[static_cast<std::size_t>(c)] = s;
-  }
-  double s = 0;
-  for (double v : part) s += v;
-  return s;
-}
-
-// y = A x
-void multiply(const CsrView& A, const double* x, double* y) {
-#pragma omp parallel for schedule(static) if (A.rows >= kParallelRows)
-  for (int i = 0; i < A.rows; ++i) {
-    double s = 0;
-    for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k) s += A.val[k] * x[A.col[k]];
-    y[i] = s;
-  }
 }
 
 // r = b - A x
@@ -461,44 +433,7 @@ double AmgPreconditioner::operator_complexity() const {
 
 PcgResult amg_pcg(const CsrView& A, const AmgPreconditioner& M, const Eigen::VectorXd& b,
                   Eigen::VectorXd& x, double tolerance, int max_iterations) {
-  const int n = A.rows;
-  PcgResult res;
-  const double b_norm = std::sqrt(dot(b, b));
-  if (b_norm == 0) {
-    x.setZero(n);
-    res.converged = true;
-    return res;
-  }
-  Eigen::VectorXd r(n), z(n), p(n), q(n);
-  residual(A, x.data(), b.data(), r.data());
-  double rr = dot(r, r);
-  const double threshold = tolerance * tolerance * b_norm * b_norm;
-  if (rr <= threshold) {
-    res.relative_residual = std::sqrt(rr) / b_norm;
-    res.converged = true;
-    return res;
-  }
-  M.apply(r.data(), z.data());
-  p = z;
-  double rz = dot(r, z);
-  while (res.iterations < max_iterations) {
-    multiply(A, p.data(), q.data());
-    const double alpha = rz / dot(p, q);
-    x += alpha * p;
-    r -= alpha * q;
-    ++res.iterations;
-    rr = dot(r, r);
-    if (rr <= threshold) {
-      res.converged = true;
-      break;
-    }
-    M.apply(r.data(), z.data());
-    const double rz_new = dot(r, z);
-    p = z + (rz_new / rz) * p;
-    rz = rz_new;
-  }
-  res.relative_residual = std::sqrt(rr) / b_norm;
-  return res;
+  return preconditioned_cg(A, M, b, x, tolerance, max_iterations, residual);
 }
 
 }  // namespace slosh

@@ -21,17 +21,10 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "sim/fluid/pcg.h"
 #include "sim/io/state_io.h"
 
 namespace slosh {
-
-// Compressed rows; a symmetric matrix in Eigen's column-major storage reads as this directly.
-struct CsrView {
-  int rows = 0;
-  const int* ptr = nullptr;  // rows + 1 offsets
-  const int* col = nullptr;
-  const double* val = nullptr;
-};
 
 struct CsrMatrix {
   int rows = 0, cols = 0;
@@ -88,12 +81,6 @@ class AmgPreconditioner {
   AmgOptions opt_;
   std::vector<Level> levels_;  // the last one is solved by dense Cholesky
   Eigen::LLT<Eigen::MatrixXd> coarse_;
-};
-
-struct PcgResult {
-  int iterations = 0;
-  double relative_residual = 0;
-  bool converged = false;
 };
 
 // Preconditioned CG on A x = b from the x given, until |b - A x| <= tolerance |b|.

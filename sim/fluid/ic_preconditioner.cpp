@@ -10,29 +10,14 @@ namespace {
 
 // Loops over at least this many rows run on the threads; below it the fork costs more.
 constexpr int kParallelRows = 4096;
-// Dot products sum fixed chunks of this many rows, then the chunks in order.
-constexpr int kDotChunk = 1024;
 
-double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  const int n = static_cast<int>(a.size());
-  const int chunks = (n + kDotChunk - 1) / kDotChunk;
-  double s = 0;
-  for (int c = 0; c < chunks; ++c) {
-    const int lo = c * kDotChunk, hi = std::min(n, lo + kDotChunk);
-    double part = 0;
-    for (int i = lo; i < hi; ++i) part += a[i] * b[i];
-    s += part;
-  }
-  return s;
-}
-
-// y = A x, or y = b - A x
-void multiply(const CsrView& A, const double* x, double* y, const double* b = nullptr) {
+// r = b - (A x)
+void residual(const CsrView& A, const double* x, const double* b, double* r) {
 #pragma omp parallel for schedule(static) if (A.rows >= kParallelRows)
   for (int i = 0; i < A.rows; ++i) {
     double s = 0;
     for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k) s += A.val[k] * x[A.col[k]];
-    y[i] = b ? b[i] - s : s;
+    r[i] = b[i] - s;
   }
 }
 
@@ -144,44 +129,7 @@ void IcPreconditioner::apply(const double* r, double* z) const {
 
 PcgResult ic_pcg(const CsrView& A, const IcPreconditioner& M, const Eigen::VectorXd& b,
                  Eigen::VectorXd& x, double tolerance, int max_iterations) {
-  const int n = A.rows;
-  PcgResult res;
-  const double b_norm = std::sqrt(dot(b, b));
-  if (b_norm == 0) {
-    x.setZero(n);
-    res.converged = true;
-    return res;
-  }
-  Eigen::VectorXd r(n), z(n), p(n), q(n);
-  multiply(A, x.data(), r.data(), b.data());
-  double rr = dot(r, r);
-  const double threshold = tolerance * tolerance * b_norm * b_norm;
-  if (rr <= threshold) {
-    res.relative_residual = std::sqrt(rr) / b_norm;
-    res.converged = true;
-    return res;
-  }
-  M.apply(r.data(), z.data());
-  p = z;
-  double rz = dot(r, z);
-  while (res.iterations < max_iterations) {
-    multiply(A, p.data(), q.data());
-    const double alpha = rz / dot(p, q);
-    x += alpha * p;
-    r -= alpha * q;
-    ++res.iterations;
-    rr = dot(r, r);
-    if (rr <= threshold) {
-      res.converged = true;
-      break;
-    }
-    M.apply(r.data(), z.data());
-    const double rz_new = dot(r, z);
-    p = z + (rz_new / rz) * p;
-    rz = rz_new;
-  }
-  res.relative_residual = std::sqrt(rr) / b_norm;
-  return res;
+  return preconditioned_cg(A, M, b, x, tolerance, max_iterations, residual);
 }
 
 }  // namespace slosh

@@ -18,7 +18,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "sim/fluid/amg_preconditioner.h"
+#include "sim/fluid/pcg.h"
 
 namespace slosh {
 

@@ -1,55 +1,23 @@
-// MIC(0) preconditioned CG (sim/ic_preconditioner.h) on the MPS Laplacian of a square particle
-// lattice (the PPE's stencil out to re = 3.1 spacings, p = 0 outside the square).
+// MIC(0) preconditioned CG (sim/fluid/ic_preconditioner.h) on the MPS Laplacian of a square
+// particle lattice (tests/unit/ppe_lattice.h).
 #include <gtest/gtest.h>
 
 #include <Eigen/Sparse>
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <vector>
 
 #include "sim/fluid/ic_preconditioner.h"
 #include "sim/fluid/pressure_solver.h"
+#include "tests/unit/ppe_lattice.h"
 
 namespace {
 
 using namespace slosh;
 
-Eigen::SparseMatrix<double> lattice_laplacian(int side) {
-  const double re = 3.1;
-  const int reach = 3;
-  std::vector<Eigen::Triplet<double>> t;
-  for (int y = 0; y < side; ++y)
-    for (int x = 0; x < side; ++x) {
-      const int i = y * side + x;
-      double diag = 0;
-      for (int dy = -reach; dy <= reach; ++dy)
-        for (int dx = -reach; dx <= reach; ++dx) {
-          const double r = std::hypot(dx, dy);
-          if (r == 0 || r >= re) continue;
-          const double w = re / r - 1;
-          diag += w;
-          const int xx = x + dx, yy = y + dy;
-          if (xx >= 0 && xx < side && yy >= 0 && yy < side) t.emplace_back(i, yy * side + xx, -w);
-        }
-      t.emplace_back(i, i, diag);
-    }
-  Eigen::SparseMatrix<double> A(side * side, side * side);
-  A.setFromTriplets(t.begin(), t.end());
-  return A;
-}
-
-CsrView view_of(const Eigen::SparseMatrix<double>& A) {
-  return {static_cast<int>(A.rows()), A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr()};
-}
-
-Eigen::VectorXd random_vector(Eigen::Index n, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Eigen::VectorXd v(n);
-  for (Eigen::Index i = 0; i < n; ++i) v[i] = u(gen);
-  return v;
-}
+using slosh::testing::lattice_laplacian;
+using slosh::testing::random_vector;
+using slosh::testing::view_of;
 
 // M^-1 is symmetric positive definite bitwise-symmetric enough for CG
 TEST(Mic, PreconditionerIsSymmetricPositiveDefinite) {
