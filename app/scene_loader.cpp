@@ -331,6 +331,14 @@ std::vector<KeySpec> make_schema() {
     k.hi = le(1);
   }
   {
+    KeySpec& k = add("collision.wall_distance", KeyType::Number, nullptr, "l0",
+                     "a fluid particle closer than wall_distance * l0 to a wall or dummy "
+                     "particle is pushed back; null = collision.distance");
+    k.nullable = true;
+    k.lo = ge(0);
+    k.hi = le(1);
+  }
+  {
     KeySpec& k = add("collision.restitution", KeyType::Number, d.collision_restitution, "",
                      "restitution coefficient of the correction");
     k.lo = ge(0);
@@ -1099,6 +1107,8 @@ SceneDesc to_scene_desc(const json& r) {
   d.cg_tolerance = r["pressure"]["cg_tolerance"];
   d.collision_distance = r["collision"]["distance"];
   d.collision_restitution = r["collision"]["restitution"];
+  if (!r["collision"]["wall_distance"].is_null())
+    d.collision_wall_distance = r["collision"]["wall_distance"].get<double>();
   d.probe_interval = r["output"]["probe_interval"];
   d.snapshot_interval = r["output"]["snapshot_interval"];
   d.pressure_sensor_y = r["probes"]["pressure_sensor_y"];

@@ -163,8 +163,10 @@ void keep_inside(const Model& m, Eigen::Matrix2Xd& x, Eigen::Matrix2Xd& v, long&
 // collision correction (Eqs. 28-31) on the predicted state r*, v*, before the pressure sees it
 void collisions(const Model& m, State& st, Workspace& ws) {
   StageClock clock(st.timings.correction);
-  CollisionSettings cs{m.sc.collision_distance * m.sc.l0, m.sc.collision_restitution, st.dt};
-  collision_correction(ws.nl, m.movable, m.mass, cs, st.particles.x, ws.v_star,
+  CollisionSettings cs{m.sc.collision_distance * m.sc.l0,
+                       m.sc.collision_wall_distance.value_or(m.sc.collision_distance) * m.sc.l0,
+                       m.sc.collision_restitution, st.dt};
+  collision_correction(ws.nl, st.particles.kind, m.movable, m.mass, cs, st.particles.x, ws.v_star,
                        ws.collision_scratch);
   keep_inside(m, st.particles.x, ws.v_star, st.crossings);
 }

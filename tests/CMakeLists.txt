@@ -40,6 +40,7 @@ slosh_test_folder(validation SOURCES
   test_coupled_validation.cpp
   test_elastic_gate_validation.cpp
   test_fluid_validation.cpp
+  test_roof_impact.cpp
   LIBS slosh_app_lib)
 slosh_test_folder(app SOURCES
   test_bench_cli.cpp

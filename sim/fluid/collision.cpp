@@ -4,11 +4,13 @@
 
 namespace slosh {
 
-int collision_correction(const NeighbourList& nl, const std::vector<char>& movable,
-                         const Eigen::VectorXd& mass, const CollisionSettings& set,
-                         Eigen::Matrix2Xd& x, Eigen::Matrix2Xd& v, Eigen::Matrix2Xd& scratch) {
+int collision_correction(const NeighbourList& nl, const std::vector<Kind>& kind,
+                         const std::vector<char>& movable, const Eigen::VectorXd& mass,
+                         const CollisionSettings& set, Eigen::Matrix2Xd& x, Eigen::Matrix2Xd& v,
+                         Eigen::Matrix2Xd& scratch) {
   const int count = static_cast<int>(x.cols());
   const double d2 = set.distance * set.distance;
+  const double wall_d2 = set.wall_distance * set.wall_distance;
   scratch.setZero(2, count);
   int pairs = 0;
   // gather: each particle sums its own velocity change, so the loop needs no locks
@@ -17,8 +19,9 @@ int collision_correction(const NeighbourList& nl, const std::vector<char>& movab
     if (!movable[i]) continue;
     Eigen::Vector2d dv(0, 0);
     for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
-      if (nb->r2 >= d2) continue;
       const int j = nb->j;
+      const bool wall = kind[j] == Kind::Wall || kind[j] == Kind::Dummy;
+      if (nb->r2 >= (wall ? wall_d2 : d2)) continue;
       const Eigen::Vector2d e = Eigen::Vector2d(nb->dx, nb->dy) / std::sqrt(nb->r2);
       const double approach = (v.col(i) - v.col(j)).dot(e);  // > 0: closing in
       if (approach <= 0) continue;

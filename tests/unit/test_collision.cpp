@@ -19,7 +19,8 @@ struct Pair {
   Eigen::Matrix2Xd x{2, 2}, v{2, 2};
   Eigen::VectorXd mass{Eigen::VectorXd::Constant(2, 1.0)};
   std::vector<char> movable{1, 1};
-  CollisionSettings set{0.5 * kL0, 0.2, 1e-3};
+  std::vector<Kind> kind{Kind::Fluid, Kind::Fluid};
+  CollisionSettings set{0.5 * kL0, 0.5 * kL0, 0.2, 1e-3};
 
   // runs the correction, returns the pairs it saw
   int collide() {
@@ -27,7 +28,7 @@ struct Pair {
     nl.set_box(Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.1, 0.1), 2.1 * kL0, 3.1 * kL0);
     nl.build(x);
     Eigen::Matrix2Xd scratch;
-    return collision_correction(nl, movable, mass, set, x, v, scratch);
+    return collision_correction(nl, kind, movable, mass, set, x, v, scratch);
   }
 };
 
@@ -81,11 +82,32 @@ TEST(Collision, WallParticleReflectsAFluidParticleAndStaysPut) {
   Pair p = head_on(0.0, 0.2);
   p.v.col(1).setZero();
   p.movable[1] = 0;  // a wall particle: infinite mass
+  p.kind[1] = Kind::Wall;
   const Eigen::Vector2d wall_x = p.x.col(1);
   EXPECT_EQ(p.collide(), 1);
   EXPECT_NEAR(p.v(0, 0), -p.set.restitution * 0.2, 1e-12);
   EXPECT_TRUE(p.v.col(1).isZero());
   EXPECT_TRUE(p.x.col(1) == wall_x);
+}
+
+// the wall distance holds against wall and dummy particles only: at 0.8 l0 a fluid particle
+// approaching a wall particle is reflected with wall_distance 0.9 l0, a fluid partner or a solid
+// marker at the same distance is left alone with distance 0.7 l0
+TEST(Collision, WallDistanceActsOnWallAndDummyParticlesOnly) {
+  for (Kind other : {Kind::Wall, Kind::Dummy, Kind::Solid, Kind::Fluid}) {
+    Pair p;
+    p.x.col(0) << 0, 0;
+    p.x.col(1) << 0.8 * kL0, 0;
+    p.v.col(0) << 0.3, 0;
+    p.v.col(1).setZero();
+    p.set.distance = 0.7 * kL0;
+    p.set.wall_distance = 0.9 * kL0;
+    p.kind[1] = other;
+    p.movable[1] = other == Kind::Fluid;
+    const bool wall = other == Kind::Wall || other == Kind::Dummy;
+    EXPECT_EQ(p.collide(), wall ? 1 : 0) << static_cast<int>(other);
+    EXPECT_NEAR(p.v(0, 0), wall ? -p.set.restitution * 0.3 : 0.3, 1e-12);
+  }
 }
 
 }  // namespace
