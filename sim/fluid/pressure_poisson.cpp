@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "sim/fluid/mps_operators.h"
 
@@ -39,6 +40,43 @@ void surface_values(const NeighbourList& nl, const ParticleState& s, const Eigen
   }
 }
 
+// 20 bits a coordinate (a million cells a side); NaN, which the step's check catches, to 0
+std::uint64_t cell_index(double offset, double cell) {
+  const double c = offset / cell;
+  return c >= 0 ? static_cast<std::uint64_t>(std::min(c, 1048575.0)) : 0;
+}
+
+// The unknowns: non-dummy particles off the surface, in cell order when cell > 0 (column of
+// cells by column, bottom to top, a cell's particles by index), else in particle order.
+void order_unknowns(const ParticleState& s, double cell, PpeSystem& sys) {
+  const int count = static_cast<int>(s.size());
+  auto unknown = [&](int i) { return s.kind[i] != Kind::Dummy && !sys.surface[i]; };
+  sys.particle_of.clear();
+  if (cell > 0 && count > 0 && count <= 0xffffff) {
+    double x_min = s.x(0, 0), y_min = s.x(1, 0);
+    for (int i = 1; i < count; ++i) {
+      x_min = std::min(x_min, s.x(0, i));
+      y_min = std::min(y_min, s.x(1, i));
+    }
+    sys.order_keys.clear();
+    for (int i = 0; i < count; ++i) {
+      if (!unknown(i)) continue;
+      const std::uint64_t cx = cell_index(s.x(0, i) - x_min, cell);
+      const std::uint64_t cy = cell_index(s.x(1, i) - y_min, cell);
+      sys.order_keys.push_back((cx << 44) | (cy << 24) | static_cast<std::uint64_t>(i));
+    }
+    std::sort(sys.order_keys.begin(), sys.order_keys.end());
+    for (std::uint64_t key : sys.order_keys)
+      sys.particle_of.push_back(static_cast<int>(key & 0xffffff));
+  } else {
+    for (int i = 0; i < count; ++i)
+      if (unknown(i)) sys.particle_of.push_back(i);
+  }
+  sys.unknown_of.assign(count, -1);
+  for (std::size_t r = 0; r < sys.particle_of.size(); ++r)
+    sys.unknown_of[sys.particle_of[r]] = static_cast<int>(r);
+}
+
 }  // namespace
 
 PpeSettings ppe_settings(const SceneDesc& sc, const KernelConstants& k,
@@ -56,6 +94,7 @@ PpeSettings ppe_settings(const SceneDesc& sc, const KernelConstants& k,
   set.relaxation = sc.pressure_relaxation;
   set.divergence_weight = sc.pressure_divergence_weight;
   set.surface_offset = sc.surface_offset * sc.l0;
+  set.order_cell = sc.l0;
   return set;
 }
 
@@ -67,13 +106,7 @@ void assemble_ppe(const NeighbourList& nl, const ParticleState& s, const Eigen::
     surface_values(nl, s, *body, set.density, set.surface_offset, sys.surface, sys.p_surface);
   else
     sys.p_surface.setZero(count);
-  sys.unknown_of.assign(count, -1);
-  sys.particle_of.clear();
-  for (int i = 0; i < count; ++i)
-    if (s.kind[i] != Kind::Dummy && !sys.surface[i]) {
-      sys.unknown_of[i] = static_cast<int>(sys.particle_of.size());
-      sys.particle_of.push_back(i);
-    }
+  order_unknowns(s, set.order_cell, sys);
   const int rows = static_cast<int>(sys.particle_of.size());
   sys.b.resize(rows);
   // straight into compressed storage: a count of each row's entries, their offsets, then the
@@ -81,9 +114,11 @@ void assemble_ppe(const NeighbourList& nl, const ParticleState& s, const Eigen::
   // The matrix is symmetric, so the rows written as Eigen's columns give A itself.
   sys.row_start.assign(static_cast<std::size_t>(rows) + 1, 0);
   auto couples = [&](const Neighbour& nb) { return s.kind[nb.j] != Kind::Dummy && nb.w_lap != 0; };
+  // the rows are visited in particle order, as the neighbour lists are stored
 #pragma omp parallel for schedule(static)
-  for (int r = 0; r < rows; ++r) {
-    const int i = sys.particle_of[r];
+  for (int i = 0; i < count; ++i) {
+    const int r = sys.unknown_of[i];
+    if (r < 0) continue;
     int entries = 1;  // the diagonal
     for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb)
       if (couples(*nb) && sys.unknown_of[nb->j] >= 0) ++entries;
@@ -97,11 +132,17 @@ void assemble_ppe(const NeighbourList& nl, const ParticleState& s, const Eigen::
   int* inner = sys.A.innerIndexPtr();
   double* value = sys.A.valuePtr();
   std::copy(sys.row_start.begin(), sys.row_start.end(), outer);
+  // each row in neighbour order first; the transpose below sorts the columns
+  sys.scratch_col.resize(static_cast<std::size_t>(nonzeros));
+  sys.scratch_value.resize(static_cast<std::size_t>(nonzeros));
+  int* scratch_col = sys.scratch_col.data();
+  double* scratch_value = sys.scratch_value.data();
   const double scale = set.lambda * set.n0_lap / (2.0 * kDim);
   const double rho = set.density, dt = set.dt;
 #pragma omp parallel for schedule(static)
-  for (int r = 0; r < rows; ++r) {
-    const int i = sys.particle_of[r];
+  for (int i = 0; i < count; ++i) {
+    const int r = sys.unknown_of[i];
+    if (r < 0) continue;
     double diag = 0, known = 0;
     int at = outer[r];
     for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
@@ -109,28 +150,16 @@ void assemble_ppe(const NeighbourList& nl, const ParticleState& s, const Eigen::
       diag += nb->w_lap;
       const int c = sys.unknown_of[nb->j];
       if (c >= 0) {
-        inner[at] = c;
-        value[at] = -nb->w_lap;
+        scratch_col[at] = c;
+        scratch_value[at] = -nb->w_lap;
         ++at;
       } else {
         known += nb->w_lap * sys.p_surface[nb->j];
       }
     }
     // a tiny compressibility keeps an isolated cluster (no surface neighbour) non-singular
-    inner[at] = r;
-    value[at] = diag * (1.0 + 1e-9) + 1e-12;
-    // ascending columns, as Eigen's sparse storage requires (insertion sort: a row is short)
-    for (int k = outer[r] + 1; k < outer[r + 1]; ++k) {
-      const int c = inner[k];
-      const double v = value[k];
-      int m = k;
-      for (; m > outer[r] && inner[m - 1] > c; --m) {
-        inner[m] = inner[m - 1];
-        value[m] = value[m - 1];
-      }
-      inner[m] = c;
-      value[m] = v;
-    }
+    scratch_col[at] = r;
+    scratch_value[at] = diag * (1.0 + 1e-9) + 1e-12;
     const double compression = (s.n[i] - set.n0) / set.n0;
     double rhs = -set.relaxation * rho / (dt * dt) * compression;
     if (set.source == PressureSource::Mixed)
@@ -138,6 +167,18 @@ void assemble_ppe(const NeighbourList& nl, const ParticleState& s, const Eigen::
             set.gamma * rho / (dt * dt) * compression;
     sys.b[r] = -scale * rhs + known;
   }
+  // Ascending columns, as Eigen's sparse storage requires: row r's entries go to their columns'
+  // rows in the order of r. The pattern and the weights are symmetric (w_lap of r_ij = r_ji), so
+  // the transpose is A itself.
+  sys.row_next.assign(sys.row_start.begin(), sys.row_start.end() - 1);
+  for (int r = 0; r < rows; ++r)
+    for (int k = outer[r]; k < outer[r + 1]; ++k) {
+      const int c = scratch_col[k];
+      const int at = sys.row_next[c]++;
+      if (at >= outer[c + 1]) throw std::logic_error("PPE: the neighbour pattern is not symmetric");
+      inner[at] = r;
+      value[at] = scratch_value[k];
+    }
 }
 
 void solve_ppe(PpeSystem& sys, PressureSolver& solver, Eigen::VectorXd& p) {

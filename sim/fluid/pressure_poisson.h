@@ -21,6 +21,7 @@
 #pragma once
 
 #include <Eigen/Sparse>
+#include <cstdint>
 #include <vector>
 
 #include "sim/core/kernel.h"
@@ -44,6 +45,10 @@ struct PpeSettings {
   // distance (m) from a surface particle's centre out to the free surface where p = 0; 0 puts
   // p = 0 on the surface particles themselves (Eq. 11 as printed)
   double surface_offset = 0;
+  // side (m) of the cells that order the unknowns (column by column of cells, bottom to top in
+  // each): the incomplete-Cholesky preconditioners lose most of their strength, and the solve its
+  // memory locality, on the particles' own order once sloshing has mixed them. 0: particle order.
+  double order_cell = 0;
 };
 
 // The settings a scene gives: k for number density and surface, k_lap for the Laplacian.
@@ -51,11 +56,15 @@ PpeSettings ppe_settings(const SceneDesc& sc, const KernelConstants& k,
                          const KernelConstants& k_lap, double dt);
 
 struct PpeSystem {
-  std::vector<int> unknown_of;   // particle -> row, -1 if Dirichlet or dummy
-  std::vector<int> particle_of;  // row -> particle
-  std::vector<char> surface;     // particle is on the free surface (Eq. 11)
-  Eigen::VectorXd p_surface;     // Dirichlet value of each surface particle (0 elsewhere)
-  std::vector<int> row_start;    // offsets of A's rows (= its columns: A is symmetric)
+  std::vector<int> unknown_of;            // particle -> row, -1 if Dirichlet or dummy
+  std::vector<int> particle_of;           // row -> particle
+  std::vector<std::uint64_t> order_keys;  // cell and particle of each row, sorted
+  std::vector<char> surface;              // particle is on the free surface (Eq. 11)
+  Eigen::VectorXd p_surface;              // Dirichlet value of each surface particle (0 elsewhere)
+  std::vector<int> row_start;             // offsets of A's rows (= its columns: A is symmetric)
+  // assembly's scratch: the rows unsorted, the next free entry of each row
+  std::vector<int> scratch_col, row_next;
+  std::vector<double> scratch_value;
   Eigen::SparseMatrix<double> A;
   Eigen::VectorXd b, x;
 };

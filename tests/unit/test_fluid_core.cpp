@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <numeric>
 #include <random>
 #include <set>
 
@@ -333,6 +335,74 @@ TEST(PressurePoisson, CholmodAndCgGiveTheSamePressure) {
   ASSERT_GT(p_chol.maxCoeff(), 0.0);
   EXPECT_LT((p_chol - p_cg).norm() / p_chol.norm(), 1e-8);
   EXPECT_GT(cg->last_iterations(), 1);
+}
+
+// the particles in a random order: what sloshing does to the lattice's order over a few seconds
+ParticleState shuffled(const ParticleState& s, unsigned seed) {
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(s.size()));
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937 rng(seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  ParticleState out;
+  out.resize(s.size());
+  for (Eigen::Index k = 0; k < s.size(); ++k) {
+    const Eigen::Index i = order[static_cast<std::size_t>(k)];
+    out.x.col(k) = s.x.col(i);
+    out.kind[static_cast<std::size_t>(k)] = s.kind[static_cast<std::size_t>(i)];
+  }
+  return out;
+}
+
+// The unknowns in cell order are the particle order's system permuted, entry for entry, with the
+// rows column of cells by column; on shuffled particles MIC(0)-CG then needs no more iterations
+// than on the lattice's own order, and clearly fewer (by a third at least) than on the shuffled
+// order itself.
+TEST(PressurePoisson, CellOrderPermutesTheSystemAndKeepsTheSolveShort) {
+  const SceneDesc sc = small_tank();
+  ParticleState s;
+  assembled_system(sc, s);  // the compressed lattice
+  PpeSystem lattice;
+  {
+    NeighbourList lattice_nl;
+    PpeSettings lattice_set = small_tank_ppe(sc, s, lattice_nl);
+    lattice_set.order_cell = 0;
+    assemble_ppe(lattice_nl, s, s.v, lattice_set, lattice);
+  }
+  ParticleState mixed = shuffled(s, 7);
+  NeighbourList nl;
+  PpeSettings set = small_tank_ppe(sc, mixed, nl);
+  ASSERT_EQ(set.order_cell, sc.l0);
+  PpeSystem cells, particles;
+  assemble_ppe(nl, mixed, mixed.v, set, cells);
+  set.order_cell = 0;
+  assemble_ppe(nl, mixed, mixed.v, set, particles);
+  ASSERT_EQ(cells.A.rows(), particles.A.rows());
+  ASSERT_EQ(cells.A.nonZeros(), particles.A.nonZeros());
+  for (int r = 0; r < particles.A.rows(); ++r) {
+    const int i = particles.particle_of[r], rc = cells.unknown_of[i];
+    ASSERT_GE(rc, 0);
+    EXPECT_EQ(cells.b[rc], particles.b[r]);
+    for (Eigen::SparseMatrix<double>::InnerIterator e(particles.A, r); e; ++e)
+      EXPECT_EQ(cells.A.coeff(rc, cells.unknown_of[particles.particle_of[e.index()]]), e.value());
+  }
+  const double x_min = mixed.x.row(0).minCoeff();
+  auto column = [&](int r) {
+    return std::floor((mixed.x(0, cells.particle_of[r]) - x_min) / sc.l0);
+  };
+  for (int r = 1; r < cells.A.rows(); ++r) EXPECT_LE(column(r - 1), column(r));
+  auto iterations = [](PpeSystem& sys, Eigen::Index count) {
+    auto mic = make_pressure_solver(PressureSolverKind::Mic, 1e-10);
+    Eigen::VectorXd p = Eigen::VectorXd::Zero(count);
+    solve_ppe(sys, *mic, p);
+    return mic->last_iterations();
+  };
+  const int on_lattice = iterations(lattice, s.size());
+  const int on_cells = iterations(cells, mixed.size());
+  const int on_shuffled = iterations(particles, mixed.size());
+  std::printf("MIC(0)-CG iterations: lattice order %d, cell order %d, shuffled order %d\n",
+              on_lattice, on_cells, on_shuffled);
+  EXPECT_LE(on_cells, on_lattice + 2);
+  EXPECT_GT(2 * on_shuffled, 3 * on_cells);
 }
 
 // a relaxation time replaces the fixed gamma by dt / tau (capped at 1), whatever the source
