@@ -142,6 +142,14 @@ std::vector<KeySpec> make_schema() {
     k.hi = le(2);
   }
   {
+    KeySpec& k = add("resolution.renumber_interval", KeyType::Integer, d.renumber_interval, "",
+                     "steps between two renumberings of the fluid particles by neighbour cell "
+                     "(0: never), which keeps a particle's neighbours at nearby indices; results "
+                     "change only by round-off, the speed a lot once sloshing has mixed them");
+    k.lo = ge(0);
+    k.hi = le(1000000);
+  }
+  {
     KeySpec& k = add("resolution.beta", KeyType::Number, d.beta, "",
                      "free-surface threshold: a particle with n* < beta n0 is on the surface");
     k.lo = gt(0);
@@ -1035,6 +1043,7 @@ SceneDesc to_scene_desc(const json& r) {
   d.re_factor = r["resolution"]["re_factor"];
   d.re_laplacian_factor = r["resolution"]["re_laplacian_factor"];
   d.neighbour_skin = r["resolution"]["neighbour_skin"];
+  d.renumber_interval = r["resolution"]["renumber_interval"];
   d.beta = r["resolution"]["beta"];
 
   const json& t = r["time"];

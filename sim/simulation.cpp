@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <numeric>
 #include <string>
 
 #include "sim/core/kernel.h"
@@ -77,6 +79,9 @@ struct Workspace {
   Eigen::Matrix2Xd body_accel;   // the body acceleration at r*, for the PPE's surface values
   Eigen::Matrix2Xd marker_grad;  // grad p at one solid's markers
   Eigen::Matrix2Xd collision_scratch;
+  std::vector<std::uint64_t> renumber_keys;  // cell and index of each fluid particle
+  std::vector<int> fluid_slots, new_of_old;
+  ParticleState renumber_scratch;
 };
 
 // --- the stages of a step (docs/DESIGN.md section 2); each takes what it reads and writes
@@ -95,6 +100,45 @@ double choose_dt(const Model& m, const State& st) {
   if (vmax > 0) step = std::min(step, m.sc.courant * m.sc.l0 / vmax);
   if (m.sc.viscosity > 0) step = std::min(step, 0.2 * m.sc.l0 * m.sc.l0 / m.sc.viscosity);
   return step;
+}
+
+// The fluid particles renumbered by neighbour cell, row by row (resolution.renumber_interval), so
+// that a particle's neighbours keep nearby indices once sloshing has mixed the lattice: the lists'
+// sort by j and the stages' reads stay cheap. Fluid particles only trade their slots among
+// themselves, so the model's per-particle constants hold; the lists are built anew.
+void renumber_fluid(State& st, Workspace& ws, PressureSolver& solver) {
+  StageClock clock(st.timings.neighbours);
+  ParticleState& ps = st.particles;
+  const int count = static_cast<int>(ps.size());
+  if (count > 0xffffff) return;  // the key's 24 bits of index
+  ws.renumber_keys.clear();
+  ws.fluid_slots.clear();
+  for (int i = 0; i < count; ++i) {
+    if (ps.kind[i] != Kind::Fluid) continue;
+    ws.fluid_slots.push_back(i);
+    ws.renumber_keys.push_back((ws.nl.cell_of(ps.x(0, i), ps.x(1, i)) << 24) |
+                               static_cast<std::uint64_t>(i));
+  }
+  std::sort(ws.renumber_keys.begin(), ws.renumber_keys.end());
+  ws.new_of_old.resize(static_cast<std::size_t>(count));
+  std::iota(ws.new_of_old.begin(), ws.new_of_old.end(), 0);
+  for (std::size_t k = 0; k < ws.fluid_slots.size(); ++k)
+    ws.new_of_old[ws.renumber_keys[k] & 0xffffff] = ws.fluid_slots[k];
+  ParticleState& old = ws.renumber_scratch;
+  old = ps;
+  for (int i = 0; i < count; ++i) {
+    const int k = ws.new_of_old[static_cast<std::size_t>(i)];
+    ps.x.col(k) = old.x.col(i);
+    ps.v.col(k) = old.v.col(i);
+    ps.p[k] = old.p[i];
+    ps.n[k] = old.n[i];
+    ps.kind[static_cast<std::size_t>(k)] = old.kind[static_cast<std::size_t>(i)];
+    ps.spacing[k] = old.spacing[i];
+    ps.stress[k] = old.stress[i];
+    ps.broken[k] = old.broken[i];
+  }
+  solver.renumber(ws.new_of_old);
+  ws.nl.build(ps.x);
 }
 
 void update_neighbours(State& st, Workspace& ws) {
@@ -297,6 +341,8 @@ struct Simulation::Impl {
 
   // the paper's Fig. 1
   void step() {
+    if (m.sc.renumber_interval > 0 && st.steps % m.sc.renumber_interval == 0)
+      renumber_fluid(st, ws, *solver);
     update_neighbours(st, ws);
     explicit_forces(m, st, ws);
     predict_positions(m, st, ws);

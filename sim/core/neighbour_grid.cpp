@@ -75,6 +75,14 @@ void NeighbourList::set_box(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi
   cell_start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
 }
 
+std::uint64_t NeighbourList::cell_of(double x, double y) const {
+  auto cell = [this](double offset) -> std::uint64_t {  // 20 bits; NaN to 0
+    const double c = offset / re_lap_;
+    return c >= 0 ? static_cast<std::uint64_t>(std::min(c, 1048575.0)) : 0;
+  };
+  return (cell(y - lo_.y()) << 20) | cell(x - lo_.x());
+}
+
 std::size_t NeighbourList::total() const {
   std::size_t n = 0;
   for (const auto& b : blocks_) n += b.used;

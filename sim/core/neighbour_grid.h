@@ -45,6 +45,10 @@ class NeighbourList {
   // build saw it (no pair within re_lap can be missing then), else a build. True if it rebuilt.
   bool update(const Eigen::Matrix2Xd& x);
   long builds() const { return builds_; }
+  // A point's cell of side re_lap (the list's radius without the skin) from the box's corner, row
+  // by row: a numbering of the particles by it keeps a search's candidates nearly in index order,
+  // which the lists' sort by j then hardly has to change, and does not depend on the skin.
+  std::uint64_t cell_of(double x, double y) const;
 
   // neighbours of i: [begin(i), end(i))
   const Neighbour* begin(int i) const { return first_[i]; }

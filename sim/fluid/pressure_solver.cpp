@@ -84,6 +84,9 @@ class AmgSolver final : public PressureSolver {
   AmgSolver(double tolerance, int rebuild)
       : tolerance_(tolerance), rebuild_(std::max(1, rebuild)) {}
   void set_unknowns(const std::vector<int>& particle_of) override { next_ = particle_of; }
+  void renumber(const std::vector<int>& new_of_old) override {
+    for (int& i : current_) i = new_of_old[static_cast<std::size_t>(i)];
+  }
   void solve(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b,
              Eigen::VectorXd& x) override {
     if (!A.isCompressed()) throw std::runtime_error("AMG: the matrix must be compressed");

@@ -27,6 +27,8 @@ class PressureSolver {
   // for one step's matrix over to the next ones (the unknowns change as particles reach or
   // leave the free surface).
   virtual void set_unknowns(const std::vector<int>& /*particle_of*/) {}
+  // the particles took new indices (new_of_old[i]: particle i's new index) since the last matrix
+  virtual void renumber(const std::vector<int>& /*new_of_old*/) {}
   int last_iterations() const { return iterations_; }
   // what the solver carries from one step's matrix to the next, for checkpoints (a solver built
   // for the same scene, with as many particles, reads it back)
@@ -39,11 +41,9 @@ class PressureSolver {
   int iterations_ = 0;
 };
 
-// The incomplete Cholesky factor's ordering. Natural: the particles' own order, which the tank's
-// row-by-row lattice makes nearly banded and sloshing hardly scrambles; it saves the minimum-degree
-// ordering that Eigen would otherwise recompute every step (the pattern changes with the
-// neighbours): a cold solve in lattice order took 0.52-0.91 of the AMD one's time
-// (BENCHMARKS.md, ppe-bench).
+// The incomplete Cholesky factor's ordering. Natural: the PPE's own row order, column of cells
+// by column (pressure_poisson.h); it saves the minimum-degree ordering that Eigen would otherwise
+// recompute every step (the pattern changes with the neighbours).
 enum class IcOrdering { Natural, Amd };
 
 // Matrices solved with one AMG hierarchy before it is built anew; in between only the finest

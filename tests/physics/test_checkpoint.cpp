@@ -2,13 +2,19 @@
 // state continues bitwise as the uninterrupted run, also after bonds broke (the damage changes
 // the solid's bonds and the coupling's stencils), and a checkpoint of another scene is refused.
 // The neighbour lists' skin (resolution.neighbour_skin) and the number of threads are held to the
-// same standard: bitwise.
+// same standard: bitwise. Renumbering the fluid particles (resolution.renumber_interval) changes a
+// run by round-off only.
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "app/scene_loader.h"
 #include "sim/fluid/pressure_solver.h"
@@ -18,10 +24,12 @@
 namespace slosh {
 namespace {
 
-// the damage scene with bonds that break under the baffle's own weight in its first steps
+// the damage scene with bonds that break under the baffle's own weight in its first steps; the
+// fluid renumbered every 10 steps, so that the runs below cross renumberings
 SceneDesc breaking_baffle() {
-  return app::load_scene(SLOSH_SOURCE_DIR "/scenes/baffle_damage.json",
-                         {"solids.0.break_strain=2e-4", "time.dt_max=5e-4"})
+  return app::load_scene(
+             SLOSH_SOURCE_DIR "/scenes/baffle_damage.json",
+             {"solids.0.break_strain=2e-4", "time.dt_max=5e-4", "resolution.renumber_interval=10"})
       .desc;
 }
 
@@ -87,7 +95,7 @@ TEST(NeighbourSkin, RunIsBitwiseTheSameWithAnySkin) {
   Simulation a(searched), b(reused);
   for (int k = 0; k < 30; ++k) a.step(), b.step();
   ASSERT_GT(a.solid(0).broken_bonds(), 0) << "the test means to cover broken bonds too";
-  EXPECT_EQ(a.neighbour_builds(), 1 + 3 * 30);
+  EXPECT_EQ(a.neighbour_builds(), 1 + 3 + 3 * 30);  // with the renumberings' at steps 0, 10, 20
   EXPECT_LT(b.neighbour_builds(), 1 + 30) << "the skin should have saved most searches";
   expect_same(a, b);
 }
@@ -103,6 +111,44 @@ TEST(Threads, RunIsBitwiseTheSameOnOneAndTwoThreads) {
   omp_set_num_threads(before);
   ASSERT_GT(one.solid(0).broken_bonds(), 0) << "the test means to cover broken bonds too";
   expect_same(one, two);
+}
+
+// the fluid's positions in lexicographic order: what is left when the numbering is taken away
+std::vector<std::pair<double, double>> fluid_positions(const Simulation& sim) {
+  const ParticleState& s = sim.state();
+  std::vector<std::pair<double, double>> out;
+  for (Eigen::Index i = 0; i < s.size(); ++i)
+    if (s.kind[i] == Kind::Fluid) out.emplace_back(s.x(0, i), s.x(1, i));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Renumbering, ChangesTheRunOnlyByRoundOff) {
+  SceneDesc plain =
+                app::load_scene(SLOSH_SOURCE_DIR "/scenes/baffle_les.json", {"time.dt_max=5e-4"})
+                    .desc,
+            renumbered = plain;
+  plain.renumber_interval = 0;
+  renumbered.renumber_interval = 10;
+  Simulation a(plain), b(renumbered);
+  for (int k = 0; k < 40; ++k) a.step(), b.step();
+  EXPECT_FALSE(a.state().x == b.state().x) << "the renumbering should have moved particles";
+  const auto pa = fluid_positions(a), pb = fluid_positions(b);
+  ASSERT_EQ(pa.size(), pb.size());
+  double worst = 0;
+  for (std::size_t k = 0; k < pa.size(); ++k)
+    worst = std::max(
+        {worst, std::abs(pa[k].first - pb[k].first), std::abs(pa[k].second - pb[k].second)});
+  const Probes qa = a.probes(), qb = b.probes();
+  ASSERT_TRUE(qa.tip_dx && qb.tip_dx);
+  std::printf(
+      "after 40 steps: positions differ by %.3g m at most, tip_dx by %.3g m, p_right by "
+      "%.3g Pa\n",
+      worst, std::abs(*qa.tip_dx - *qb.tip_dx), std::abs(qa.p_right - qb.p_right));
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_NEAR(*qa.tip_dx, *qb.tip_dx, 1e-9);
+  EXPECT_NEAR(qa.p_right, qb.p_right, 1e-4);
+  EXPECT_EQ(a.time(), b.time());
 }
 
 std::string load_error(const SceneDesc& into, const std::string& data) {
