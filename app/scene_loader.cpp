@@ -218,6 +218,12 @@ std::vector<KeySpec> make_schema() {
     k.lo = ge(1);
     k.hi = le(1000);
   }
+  add("fluid.surface_wave.start", KeyType::String,
+      d.surface_wave_start == SurfaceWaveStart::Velocity ? "velocity" : "shape", "",
+      "\"shape\": the surface at its crest, at rest (on the lattice: whole rows, a step when the "
+      "amplitude is under l0); \"velocity\": the surface flat, moving with the mode's linear "
+      "velocity field as it passes its mean level")
+      .choices = {"shape", "velocity"};
 
   rect("walls", "extra fixed wall particles");
 
@@ -1068,6 +1074,8 @@ SceneDesc to_scene_desc(const json& r) {
   if (!f["surface_wave"].is_null()) {
     d.surface_wave_amplitude = f["surface_wave"]["amplitude"];
     d.surface_wave_mode = f["surface_wave"]["mode"];
+    d.surface_wave_start = f["surface_wave"]["start"] == "velocity" ? SurfaceWaveStart::Velocity
+                                                                    : SurfaceWaveStart::Shape;
   }
 
   for (const json& w : r["walls"]) d.walls.push_back(to_rect(w));

@@ -69,6 +69,9 @@ ParticleState build_particles(const SceneDesc& sc, TankLayout& layout) {
   for (const auto& b : sc.fluid_blocks)
     layout.still_level = std::max(layout.still_level, std::ceil(b.max.y() / l0 - 0.5) * l0);
   int fluid = 0;
+  const bool shaped = sc.surface_wave_start == SurfaceWaveStart::Shape;
+  const double wave_amplitude = sc.surface_wave_amplitude;
+  const double wave_k = sc.surface_wave_mode * M_PI / layout.width;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
       const double x = (i + 0.5) * l0, y = (j + 0.5) * l0;
@@ -92,9 +95,10 @@ ParticleState build_particles(const SceneDesc& sc, TankLayout& layout) {
         }
       if (placed) continue;
       for (const auto& b : sc.fluid_blocks) {
-        if (!inside(b, x, y)) continue;
-        const double top = b.max.y() + sc.surface_wave_amplitude *
-                                           std::cos(sc.surface_wave_mode * M_PI * x / layout.width);
+        // the wave's crest rises above the block's top, so the block is tested below its surface
+        const double top = b.max.y() + (shaped ? wave_amplitude * std::cos(wave_k * x) : 0.0);
+        if (x < b.min.x() || x >= b.max.x() || y < b.min.y() || y >= std::max(top, b.max.y()))
+          continue;
         if (y < top) {
           add(x, y, Kind::Fluid);
           ++fluid;
@@ -135,6 +139,20 @@ ParticleState build_particles(const SceneDesc& sc, TankLayout& layout) {
     s.kind[k] = kind[k];
   }
   s.spacing.setConstant(l0);
+  if (!shaped && wave_amplitude != 0) {
+    // the standing wave a cos(k x) sin(omega t) at t = 0: phi = (a omega / k) cosh(k y) / sinh(k H)
+    // cos(k x), omega^2 = g k tanh(k H), H the highest block's top above the floor
+    double depth = 0;
+    for (const auto& b : sc.fluid_blocks) depth = std::max(depth, b.max.y());
+    const double omega = std::sqrt(sc.gravity * wave_k * std::tanh(wave_k * depth));
+    const double scale = wave_amplitude * omega / std::sinh(wave_k * depth);
+    for (Eigen::Index i = 0; i < s.size(); ++i) {
+      if (s.kind[i] != Kind::Fluid) continue;
+      const double x = s.x(0, i), y = s.x(1, i);
+      s.v(0, i) = -scale * std::cosh(wave_k * y) * std::sin(wave_k * x);
+      s.v(1, i) = scale * std::sinh(wave_k * y) * std::cos(wave_k * x);
+    }
+  }
   std::sort(layout.right_wall.begin(), layout.right_wall.end(),
             [&](int a, int b) { return s.x(1, a) < s.x(1, b); });
   return s;

@@ -35,6 +35,7 @@ struct SolidDesc {
 enum class TurbulenceModel { Laminar, Smagorinsky };
 enum class PressureSource { Density, Mixed };  // Eq. 8 | Eq. 34
 enum class PressureSolverKind { Cholmod, Cg, Amg, Mic };
+enum class SurfaceWaveStart { Shape, Velocity };
 
 struct SceneDesc {
   std::string name = "scene";
@@ -70,6 +71,9 @@ struct SceneDesc {
   std::vector<Rect> fluid_blocks;
   double surface_wave_amplitude = 0.0;  // m, initial free-surface a*cos(mode*pi*x/W)
   int surface_wave_mode = 1;
+  // how the wave starts: Shape = the surface at its crest, at rest; Velocity = the surface flat,
+  // moving with the mode's linear velocity field as it passes its mean level (particle_setup.h)
+  SurfaceWaveStart surface_wave_start = SurfaceWaveStart::Shape;
 
   std::vector<Rect> walls;  // extra fixed wall rectangles
   std::vector<SolidDesc> solids;

@@ -166,7 +166,7 @@ TEST_F(Loader, SolidDefaultsAndFields) {
 TEST_F(Loader, MotionWaveAndEnums) {
   json doc = minimal();
   doc["tank"]["motion"] = {{"amplitude_deg", 3}, {"period", 1.2}};
-  doc["fluid"]["surface_wave"] = {{"amplitude", 0.002}, {"mode", 2}};
+  doc["fluid"]["surface_wave"] = {{"amplitude", 0.002}, {"mode", 2}, {"start", "velocity"}};
   doc["time"]["fixed_dt"] = 3e-5;
   doc["turbulence"] = {{"model", "smagorinsky"}, {"cs", 0.15}};
   doc["pressure"] = {{"source", "mixed"}, {"solver", "cg"}, {"relaxation_time", 0.004}};
@@ -176,6 +176,7 @@ TEST_F(Loader, MotionWaveAndEnums) {
   EXPECT_EQ(d.roll_period, 1.2);
   EXPECT_EQ(d.surface_wave_amplitude, 0.002);
   EXPECT_EQ(d.surface_wave_mode, 2);
+  EXPECT_EQ(d.surface_wave_start, slosh::SurfaceWaveStart::Velocity);
   ASSERT_TRUE(d.fixed_dt.has_value());
   EXPECT_EQ(*d.fixed_dt, 3e-5);
   EXPECT_EQ(d.turbulence, slosh::TurbulenceModel::Smagorinsky);

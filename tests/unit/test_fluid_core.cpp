@@ -498,6 +498,53 @@ TEST(ParticleSetup, WallsDummiesAndImpossibleGeometry) {
   EXPECT_THROW(build_particles(sc, layout), std::invalid_argument);
 }
 
+// fluid.surface_wave: the cosine's crest rises above the block's top (rows added at the left
+// wall), its trough goes below it (rows left out at the right), the fluid's amount unchanged
+TEST(ParticleSetup, SurfaceWaveRaisesTheCrestAndLowersTheTrough) {
+  SceneDesc sc = small_tank();
+  sc.surface_wave_amplitude = 1.5 * sc.l0;
+  TankLayout layout;
+  const ParticleState s = build_particles(sc, layout);
+  int fluid = 0;
+  double left_top = 0, right_top = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    if (s.kind[i] != Kind::Fluid) continue;
+    ++fluid;
+    if (s.x(0, i) < sc.l0) left_top = std::max(left_top, s.x(1, i));
+    if (s.x(0, i) > sc.tank_width - sc.l0) right_top = std::max(right_top, s.x(1, i));
+  }
+  EXPECT_EQ(fluid, 20 * 10);
+  // the top row's centres: 0.038 m flat; 0.04 + 0.006 cos(pi / 40) = 0.04598 m at the left, so
+  // the rows at 0.042 m; 0.03402 m at the right, the row at 0.034 m
+  EXPECT_NEAR(left_top, 0.042, 1e-12);
+  EXPECT_NEAR(right_top, 0.034, 1e-12);
+}
+
+// fluid.surface_wave.start = velocity: the surface flat, the mode's linear velocity field carrying
+// the standing wave's whole energy, rho g a^2 W / 4 per unit width
+TEST(ParticleSetup, SurfaceWaveVelocityStartCarriesTheWaveEnergy) {
+  SceneDesc sc = small_tank();
+  sc.surface_wave_amplitude = 0.001;
+  sc.surface_wave_start = SurfaceWaveStart::Velocity;
+  TankLayout layout;
+  const ParticleState s = build_particles(sc, layout);
+  int fluid = 0;
+  double top = 0, kinetic = 0;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    if (s.kind[i] != Kind::Fluid) {
+      EXPECT_EQ(s.v.col(i).norm(), 0.0);
+      continue;
+    }
+    ++fluid;
+    top = std::max(top, s.x(1, i));
+    kinetic += 0.5 * sc.density * sc.l0 * sc.l0 * s.v.col(i).squaredNorm();
+  }
+  EXPECT_EQ(fluid, 20 * 10);
+  EXPECT_NEAR(top, 0.038, 1e-12);
+  const double energy = 0.25 * sc.density * sc.gravity * 1e-6 * sc.tank_width;
+  EXPECT_NEAR(kinetic / energy, 1.0, 0.03);
+}
+
 // The fluid sees a solid as the cells of the lattice sites inside it: the paper's baffle, its
 // faces on cell faces at l0 = 4 mm, is seen as itself; at 3 mm as two 3 mm columns (6 mm), and
 // 1.5 mm to the left it was seen 1.5 mm off its centre. Both run, with a warning naming the key.
