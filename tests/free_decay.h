@@ -1,9 +1,12 @@
 // VALIDATION.md 3, the free-decay period of mode 1, as the physics and validation tests measure
-// it. At l0 = 4 mm the wave (a <= 2.3 mm) is under one spacing, and the period of a single run
-// moves by up to 2 % with the pressure solver's round-off (the solver or its tolerance: -0.5 to
-// -2.5 % with the tank scenes' source form), so the measure is the mean over three amplitudes
-// (a / h = 0.014, 0.017, 0.020; linear theory's period does not depend on it), each run fitted with
-// a damped sine over its whole record (every sample counts, unlike a few crossings).
+// it. At l0 = 4 mm the wave (a <= 2.3 mm) is under one spacing: the lattice starts it as the top
+// row left out over the right third or so of the width (a step: mode 1 near a, mode 2 about half
+// of it), and the period of a single run moves by up to 2 % with the pressure solver's round-off,
+// so the measure is the mean over three amplitudes (a / h = 0.014, 0.017, 0.020 as asked; the step
+// moves with them), each run fitted with a damped sine (every sample counts, unlike a few
+// crossings). The fit starts one period T1 in: over the first period the sway of the lattice's
+// step start runs 2 to 7 % fast (VALIDATION.md, free decay), and the fit of a whole record is
+// pulled by it.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -49,7 +52,7 @@ inline FreeDecayResult free_decay_period(SceneDesc sc) {
     Series sway;
     while (sim.time() < sc.t_end) {
       sim.step();
-      if (sim.time() > 0.1) sway.add(sim.time(), centre_x());
+      if (sim.time() > out.theory) sway.add(sim.time(), centre_x());
     }
     const DampedSine fit = fit_damped_sine(sway, 0.7 / out.theory, 1.3 / out.theory);
     out.oscillated = out.oscillated && fit.amplitude > 10 * fit.rms_residual;

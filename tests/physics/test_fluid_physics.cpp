@@ -127,9 +127,11 @@ TEST(FreeDecay, PeriodWithinTwoPercentOfLinearTheory) {
   const FreeDecayResult r = free_decay_period(oil_tank());
   ASSERT_TRUE(r.oscillated) << "no oscillation";
   EXPECT_NEAR(r.error(), 0.0, 0.02);
-  report_case(3, std::abs(r.error()) < 0.02,
-              "Eq. 8: period %+.2f %% (%.4f s; the mean of a / h = 0.014, 0.017, 0.020: %s %%)",
-              100 * r.error(), r.period, r.runs.c_str());
+  report_case(
+      3, std::abs(r.error()) < 0.02,
+      "Eq. 8: period %+.2f %% (%.4f s, fitted from T1 on; the mean of a / h = 0.014, 0.017, "
+      "0.020: %s %%)",
+      100 * r.error(), r.period, r.runs.c_str());
 }
 
 // t = 0+ pressure of a column of height H and width L released at x = L from rest against a wall

@@ -25,8 +25,8 @@ TEST(FluidValidation, FreeDecayOfTheShippedSceneWithinTwoPercent) {
   ASSERT_TRUE(r.oscillated) << "no oscillation";
   EXPECT_NEAR(r.error(), 0.0, 0.02);
   report_case(3, std::abs(r.error()) < 0.02,
-              "scenes/free_decay.json: period %+.2f %% (%.4f s; the mean of a / h = 0.014, "
-              "0.017, 0.020: %s %%)",
+              "scenes/free_decay.json: period %+.2f %% (%.4f s, fitted from T1 on; the mean of "
+              "a / h = 0.014, 0.017, 0.020: %s %%)",
               100 * r.error(), r.period, r.runs.c_str());
 }
 
