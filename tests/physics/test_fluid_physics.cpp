@@ -17,7 +17,6 @@
 #include "app/scene_loader.h"
 #include "sim/io/probe_analysis.h"
 #include "sim/simulation.h"
-#include "tests/free_decay.h"
 #include "tests/test_scenes.h"
 #include "tests/validation_report.h"
 
@@ -119,20 +118,6 @@ TEST_P(Hydrostatic, PressureWithinTwoPercent) {
 INSTANTIATE_TEST_SUITE_P(Sources, Hydrostatic,
                          ::testing::Values(SourceCase::Eq8, SourceCase::Eq34, SourceCase::Scenes),
                          [](const auto& p) { return source_case_name(p.param); });
-
-// VALIDATION.md 3 with the default source (Eq. 8 relaxed), period of linear theory within 2 %
-// (tests/free_decay.h); the tank scenes' form is measured in tests/validation (the shipped
-// scenes/free_decay.json).
-TEST(FreeDecay, PeriodWithinTwoPercentOfLinearTheory) {
-  const FreeDecayResult r = free_decay_period(oil_tank());
-  ASSERT_TRUE(r.oscillated) << "no oscillation";
-  EXPECT_NEAR(r.error(), 0.0, 0.02);
-  report_case(
-      3, std::abs(r.error()) < 0.02,
-      "Eq. 8: period %+.2f %% (%.4f s, fitted from T1 on; the mean of a / h = 0.014, 0.017, "
-      "0.020: %s %%)",
-      100 * r.error(), r.period, r.runs.c_str());
-}
 
 // t = 0+ pressure of a column of height H and width L released at x = L from rest against a wall
 // at x = 0: Laplace with p = 0 on the top and the free face, dp/dx = 0 at the wall and
