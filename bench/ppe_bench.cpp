@@ -37,17 +37,14 @@ struct Row {
 
 // the same particles in a random order (fixed seed)
 ParticleState shuffle(const ParticleState& s) {
-  std::vector<Eigen::Index> order(static_cast<std::size_t>(s.size()));
+  std::vector<int> order(static_cast<std::size_t>(s.size()));
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), std::mt19937(12345));
+  std::vector<int> new_of_old(order.size());  // out's k-th particle is s's order[k]-th
+  for (std::size_t k = 0; k < order.size(); ++k)
+    new_of_old[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
   ParticleState out;
-  out.resize(s.size());
-  for (Eigen::Index k = 0; k < s.size(); ++k) {
-    const Eigen::Index i = order[static_cast<std::size_t>(k)];
-    out.x.col(k) = s.x.col(i);
-    out.kind[static_cast<std::size_t>(k)] = s.kind[static_cast<std::size_t>(i)];
-    out.spacing[k] = s.spacing[i];
-  }
+  permute_particles(s, new_of_old, out);
   return out;
 }
 

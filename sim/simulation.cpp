@@ -124,19 +124,8 @@ void renumber_fluid(State& st, Workspace& ws, PressureSolver& solver) {
   std::iota(ws.new_of_old.begin(), ws.new_of_old.end(), 0);
   for (std::size_t k = 0; k < ws.fluid_slots.size(); ++k)
     ws.new_of_old[ws.renumber_keys[k] & 0xffffff] = ws.fluid_slots[k];
-  ParticleState& old = ws.renumber_scratch;
-  old = ps;
-  for (int i = 0; i < count; ++i) {
-    const int k = ws.new_of_old[static_cast<std::size_t>(i)];
-    ps.x.col(k) = old.x.col(i);
-    ps.v.col(k) = old.v.col(i);
-    ps.p[k] = old.p[i];
-    ps.n[k] = old.n[i];
-    ps.kind[static_cast<std::size_t>(k)] = old.kind[static_cast<std::size_t>(i)];
-    ps.spacing[k] = old.spacing[i];
-    ps.stress[k] = old.stress[i];
-    ps.broken[k] = old.broken[i];
-  }
+  ws.renumber_scratch = ps;
+  permute_particles(ws.renumber_scratch, ws.new_of_old, ps);
   solver.renumber(ws.new_of_old);
   ws.nl.build(ps.x);
 }

@@ -34,4 +34,22 @@ struct ParticleState {
   }
 };
 
+// into's particle new_of_old[i] = from's particle i, every field (new_of_old: a permutation of
+// 0 .. size - 1; into is resized to fit)
+inline void permute_particles(const ParticleState& from, const std::vector<int>& new_of_old,
+                              ParticleState& into) {
+  if (into.size() != from.size()) into.resize(from.size());
+  for (Eigen::Index i = 0; i < from.size(); ++i) {
+    const int k = new_of_old[static_cast<std::size_t>(i)];
+    into.x.col(k) = from.x.col(i);
+    into.v.col(k) = from.v.col(i);
+    into.p[k] = from.p[i];
+    into.n[k] = from.n[i];
+    into.kind[static_cast<std::size_t>(k)] = from.kind[static_cast<std::size_t>(i)];
+    into.spacing[k] = from.spacing[i];
+    into.stress[k] = from.stress[i];
+    into.broken[k] = from.broken[i];
+  }
+}
+
 }  // namespace slosh

@@ -53,11 +53,7 @@ void order_unknowns(const ParticleState& s, double cell, PpeSystem& sys) {
   auto unknown = [&](int i) { return s.kind[i] != Kind::Dummy && !sys.surface[i]; };
   sys.particle_of.clear();
   if (cell > 0 && count > 0 && count <= 0xffffff) {
-    double x_min = s.x(0, 0), y_min = s.x(1, 0);
-    for (int i = 1; i < count; ++i) {
-      x_min = std::min(x_min, s.x(0, i));
-      y_min = std::min(y_min, s.x(1, i));
-    }
+    const double x_min = s.x.row(0).minCoeff(), y_min = s.x.row(1).minCoeff();
     sys.order_keys.clear();
     for (int i = 0; i < count; ++i) {
       if (!unknown(i)) continue;
