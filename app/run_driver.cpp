@@ -225,6 +225,7 @@ struct RunRecord {
                      {"pressure", stages.pressure},
                      {"solid", stages.solid},
                      {"correction", stages.correction}}},
+                   {"pressure_iterations", stages.pressure_iterations},
                    {"solid_steps", solid_steps},
                    {"render_s", render_wall_s},
                    {"render_thread_s", render_thread.busy_s},

@@ -216,6 +216,7 @@ void pressure_stage(const Model& m, State& st, Workspace& ws, PressureSolver& so
   assemble_ppe(ws.nl, ps, ws.v_star, set, ws.ppe, &ws.body_accel);
   try {
     solve_ppe(ws.ppe, solver, ps.p);
+    st.timings.pressure_iterations += solver.last_iterations();
   } catch (const std::runtime_error& e) {
     fail(st, std::string("pressure solve: ") + e.what());
   }

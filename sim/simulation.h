@@ -30,6 +30,7 @@ struct ParticleCounts {
 
 struct StageTimings {  // accumulated wall seconds per stage
   double neighbours = 0, explicit_forces = 0, pressure = 0, solid = 0, correction = 0;
+  long pressure_iterations = 0;  // the pressure solver's iterations, all steps
 };
 
 class Simulation {

@@ -10,9 +10,10 @@
 //   away from zero; a pivot below sigma a_ii is replaced by a_ii (Bridson 2008, "Fluid simulation
 //   for computer graphics", section 4.3.5).
 // Works on compressed rows with ascending columns (a symmetric matrix in Eigen's column-major
-// storage reads as such) in the rows' own order: the particles' lattice order keeps the pattern
-// nearly banded. Everything runs in a fixed order, one thread: bitwise the same on any number of
-// threads.
+// storage reads as such) in the rows' own order. Given two blocks of rows that share no entry
+// (the PPE's halves, then the band that couples them), the factorisation and the triangular
+// solves treat the two blocks on two threads; each row's arithmetic is the same on any number
+// of threads, so the result is bitwise the same.
 #pragma once
 
 #include <Eigen/Core>
@@ -30,24 +31,33 @@ struct IcOptions {
 class IcPreconditioner {
  public:
   explicit IcPreconditioner(IcOptions options = {}) : opt_(options) {}
-  // Factorises A (symmetric positive definite, full storage, ascending columns in each row).
-  void compute(const CsrView& A);
+  // Factorises A (symmetric positive definite, full storage, ascending columns in each row). Rows
+  // [0, left_end) and [left_end, right_end) are taken as blocks that share no entry where A's
+  // pattern confirms it (else the whole is one block).
+  void compute(const CsrView& A, int left_end, int right_end);
+  void compute(const CsrView& A) { compute(A, A.rows, A.rows); }
   // z = M^-1 r
   void apply(const double* r, double* z) const;
   int rows() const { return n_; }
 
  private:
   void transpose_lower();  // ucol_, uval_ from lcol_, lval_
+  // eliminates rows [first, end) with work_[scratch], where_[scratch]; false on a bad diagonal
+  bool factor_rows(const CsrView& A, int first, int end, int scratch);
+  void forward(const double* r, double* z, int first, int end) const;  // L y = r
+  void backward(double* z, int first, int end) const;                  // L^T z = y / D
 
   IcOptions opt_;
   int n_ = 0;
-  std::vector<int> lptr_, lcol_;  // strictly lower part of L, by rows
-  std::vector<double> lval_;      // its entries l_ik
-  std::vector<int> uptr_, ucol_;  // L^T by rows (the strictly upper part of A's pattern)
-  std::vector<double> uval_;      // its entries l_ki
-  std::vector<double> inv_d_;     // 1 / d_i
-  std::vector<double> work_;      // a row of the elimination, by column
-  std::vector<int> where_;        // column -> the row whose pattern holds it
+  int left_end_ = 0, right_end_ = 0;  // the two blocks' rows: [0, left_end_), [.., right_end_)
+  int bad_row_[2] = {-1, -1};         // the row that failed, by block
+  std::vector<int> lptr_, lcol_;      // strictly lower part of L, by rows
+  std::vector<double> lval_;          // its entries l_ik
+  std::vector<int> uptr_, ucol_;      // L^T by rows (the strictly upper part of A's pattern)
+  std::vector<double> uval_;          // its entries l_ki
+  std::vector<double> inv_d_;         // 1 / d_i
+  std::vector<double> work_[2];       // a row of the elimination, by column (one for each block)
+  std::vector<int> where_[2];         // column -> the row whose pattern holds it
 };
 
 // Preconditioned CG on A x = b from the x given, until |b - A x| <= tolerance |b|; the sums run in

@@ -46,9 +46,17 @@ std::uint64_t cell_index(double offset, double cell) {
   return c >= 0 ? static_cast<std::uint64_t>(std::min(c, 1048575.0)) : 0;
 }
 
+// The band of cell columns [first, first + width) around the middle unknown's column: both halves
+// of equal size but for half the band, so the two threads share the work evenly.
+std::uint64_t band_first(const std::vector<std::uint64_t>& keys, std::uint64_t width) {
+  const std::uint64_t middle = keys[keys.size() / 2] >> 44;
+  return middle >= width / 2 ? middle - width / 2 : 0;
+}
+
 // The unknowns: non-dummy particles off the surface, in cell order when cell > 0 (column of
-// cells by column, bottom to top, a cell's particles by index), else in particle order.
-void order_unknowns(const ParticleState& s, double cell, PpeSystem& sys) {
+// cells by column, bottom to top, a cell's particles by index; with a coupling radius the band of
+// columns between the halves moved to the end), else in particle order.
+void order_unknowns(const ParticleState& s, double cell, double coupling_radius, PpeSystem& sys) {
   const int count = static_cast<int>(s.size());
   auto unknown = [&](int i) { return s.kind[i] != Kind::Dummy && !sys.surface[i]; };
   sys.particle_of.clear();
@@ -62,11 +70,31 @@ void order_unknowns(const ParticleState& s, double cell, PpeSystem& sys) {
       sys.order_keys.push_back((cx << 44) | (cy << 24) | static_cast<std::uint64_t>(i));
     }
     std::sort(sys.order_keys.begin(), sys.order_keys.end());
+    const int rows = static_cast<int>(sys.order_keys.size());
+    sys.left_end = sys.right_end = rows;
+    if (coupling_radius > 0 && rows >= kSplitRows) {
+      // a left column and a right one are more than width cells apart: farther than the radius
+      const auto width = static_cast<std::uint64_t>(std::ceil(coupling_radius / cell));
+      const std::uint64_t first = band_first(sys.order_keys, width);
+      auto column_below = [](std::uint64_t c) {
+        return [c](std::uint64_t key) { return (key >> 44) < c; };
+      };
+      const auto band =
+          std::partition_point(sys.order_keys.begin(), sys.order_keys.end(), column_below(first));
+      const auto right =
+          std::partition_point(band, sys.order_keys.end(), column_below(first + width));
+      if (band != sys.order_keys.begin() && right != sys.order_keys.end()) {
+        sys.left_end = static_cast<int>(band - sys.order_keys.begin());
+        sys.right_end = sys.left_end + static_cast<int>(sys.order_keys.end() - right);
+        std::rotate(band, right, sys.order_keys.end());
+      }
+    }
     for (std::uint64_t key : sys.order_keys)
       sys.particle_of.push_back(static_cast<int>(key & 0xffffff));
   } else {
     for (int i = 0; i < count; ++i)
       if (unknown(i)) sys.particle_of.push_back(i);
+    sys.left_end = sys.right_end = static_cast<int>(sys.particle_of.size());
   }
   sys.unknown_of.assign(count, -1);
   for (std::size_t r = 0; r < sys.particle_of.size(); ++r)
@@ -91,6 +119,7 @@ PpeSettings ppe_settings(const SceneDesc& sc, const KernelConstants& k,
   set.divergence_weight = sc.pressure_divergence_weight;
   set.surface_offset = sc.surface_offset * sc.l0;
   set.order_cell = sc.l0;
+  set.coupling_radius = k_lap.re;
   return set;
 }
 
@@ -102,7 +131,7 @@ void assemble_ppe(const NeighbourList& nl, const ParticleState& s, const Eigen::
     surface_values(nl, s, *body, set.density, set.surface_offset, sys.surface, sys.p_surface);
   else
     sys.p_surface.setZero(count);
-  order_unknowns(s, set.order_cell, sys);
+  order_unknowns(s, set.order_cell, set.coupling_radius, sys);
   const int rows = static_cast<int>(sys.particle_of.size());
   sys.b.resize(rows);
   // straight into compressed storage: a count of each row's entries, their offsets, then the
@@ -182,6 +211,7 @@ void solve_ppe(PpeSystem& sys, PressureSolver& solver, Eigen::VectorXd& p) {
   sys.x.resize(rows);
   for (int r = 0; r < rows; ++r) sys.x[r] = p[sys.particle_of[r]];  // warm start
   solver.set_unknowns(sys.particle_of);
+  solver.set_blocks(sys.left_end, sys.right_end);
   if (rows > 0) solver.solve(sys.A, sys.b, sys.x);
   p = sys.p_surface;
   for (int r = 0; r < rows; ++r) p[sys.particle_of[r]] = std::max(0.0, sys.x[r]);

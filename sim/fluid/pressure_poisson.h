@@ -49,7 +49,15 @@ struct PpeSettings {
   // each): the incomplete-Cholesky preconditioners lose most of their strength, and the solve its
   // memory locality, on the particles' own order once sloshing has mixed them. 0: particle order.
   double order_cell = 0;
+  // Coupling radius (m) of the matrix (the Laplacian's re). With the cell order and at least
+  // kSplitRows unknowns, the columns of cells split in two halves and the band between them
+  // (coupling_radius wide), ordered last: no entry couples the halves, so an incomplete Cholesky
+  // factor and its triangular solves run on both halves at once. 0: no split.
+  double coupling_radius = 0;
 };
+
+// Systems below this many unknowns are not split (the two threads would not pay).
+constexpr int kSplitRows = 2048;
 
 // The settings a scene gives: k for number density and surface, k_lap for the Laplacian.
 PpeSettings ppe_settings(const SceneDesc& sc, const KernelConstants& k,
@@ -59,9 +67,12 @@ struct PpeSystem {
   std::vector<int> unknown_of;            // particle -> row, -1 if Dirichlet or dummy
   std::vector<int> particle_of;           // row -> particle
   std::vector<std::uint64_t> order_keys;  // cell and particle of each row, sorted
-  std::vector<char> surface;              // particle is on the free surface (Eq. 11)
-  Eigen::VectorXd p_surface;              // Dirichlet value of each surface particle (0 elsewhere)
-  std::vector<int> row_start;             // offsets of A's rows (= its columns: A is symmetric)
+  // rows [0, left_end) and [left_end, right_end) share no entry; [right_end, rows) is the band
+  // between them (without a split both are the row count)
+  int left_end = 0, right_end = 0;
+  std::vector<char> surface;   // particle is on the free surface (Eq. 11)
+  Eigen::VectorXd p_surface;   // Dirichlet value of each surface particle (0 elsewhere)
+  std::vector<int> row_start;  // offsets of A's rows (= its columns: A is symmetric)
   // assembly's scratch: the rows unsorted, the next free entry of each row
   std::vector<int> scratch_col, row_next;
   std::vector<double> scratch_value;

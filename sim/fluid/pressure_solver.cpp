@@ -54,13 +54,17 @@ class CgSolver final : public PressureSolver {
 class MicSolver final : public PressureSolver {
  public:
   explicit MicSolver(double tolerance) : tolerance_(tolerance) {}
+  void set_blocks(int left_end, int right_end) override {
+    left_end_ = left_end;
+    right_end_ = right_end;
+  }
   void solve(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b,
              Eigen::VectorXd& x) override {
     if (!A.isCompressed()) throw std::runtime_error("MIC: the matrix must be compressed");
     // symmetric: the column-major arrays are the rows
     const CsrView view{static_cast<int>(A.rows()), A.outerIndexPtr(), A.innerIndexPtr(),
                        A.valuePtr()};
-    ic_.compute(view);
+    ic_.compute(view, left_end_, right_end_);
     const int max_iterations = std::max(1000, 4 * static_cast<int>(A.rows()));
     const PcgResult res = ic_pcg(view, ic_, b, x, tolerance_, max_iterations);
     iterations_ = res.iterations;
@@ -73,6 +77,7 @@ class MicSolver final : public PressureSolver {
 
  private:
   double tolerance_;
+  int left_end_ = -1, right_end_ = -1;  // no blocks
   IcPreconditioner ic_;
 };
 

@@ -27,6 +27,9 @@ class PressureSolver {
   // for one step's matrix over to the next ones (the unknowns change as particles reach or
   // leave the free surface).
   virtual void set_unknowns(const std::vector<int>& /*particle_of*/) {}
+  // Rows [0, left_end) and [left_end, right_end) of the next matrix share no entry (the rest
+  // couples them): a preconditioner may work on both blocks at once.
+  virtual void set_blocks(int /*left_end*/, int /*right_end*/) {}
   // the particles took new indices (new_of_old[i]: particle i's new index) since the last matrix
   virtual void renumber(const std::vector<int>& /*new_of_old*/) {}
   int last_iterations() const { return iterations_; }

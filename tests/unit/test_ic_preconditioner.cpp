@@ -3,9 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Sparse>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "sim/fluid/ic_preconditioner.h"
 #include "sim/fluid/pressure_solver.h"
@@ -98,3 +104,93 @@ TEST(Mic, WarmStartAtTheSolutionTakesNoIteration) {
 }
 
 }  // namespace
+
+// The lattice's unknowns column by column, the band of four columns in the middle moved last,
+// as the PPE orders them (pressure_poisson.h): the two halves share no entry.
+struct BandedLattice {
+  Eigen::SparseMatrix<double> A;
+  int left_end = 0, right_end = 0;
+};
+
+BandedLattice banded_lattice(int side) {
+  const int band = 4, first = side / 2 - band / 2;
+  const Eigen::SparseMatrix<double> lattice = lattice_laplacian(side);  // row-major sites
+  std::vector<int> order;  // sites (x, y) by column of x: below the band, above it, the band
+  for (int pass = 0; pass < 3; ++pass)
+    for (int x = 0; x < side; ++x) {
+      const int part = x < first ? 0 : x >= first + band ? 1 : 2;
+      if (part != pass) continue;
+      for (int y = 0; y < side; ++y) order.push_back(y * side + x);
+    }
+  Eigen::PermutationMatrix<Eigen::Dynamic> perm(side * side);
+  for (int k = 0; k < side * side; ++k) perm.indices()[order[k]] = k;
+  BandedLattice out;
+  out.A = lattice.twistedBy(perm);
+  out.A.makeCompressed();
+  out.left_end = first * side;
+  out.right_end = (side - band) * side;
+  return out;
+}
+
+// The factor treats the two halves as blocks: bitwise the same on one and two threads, and the
+// same iterations as the sequential factor of that order.
+TEST(Mic, TwoBlocksAndTheirBandSolveAlikeOnAnyThreads) {
+  const BandedLattice L = banded_lattice(48);
+  const Eigen::VectorXd b = random_vector(L.A.rows(), 7);
+  auto solve = [&](int left_end, int right_end, int threads, int& iterations) {
+    IcPreconditioner mic;
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(L.A.rows());
+#ifdef _OPENMP
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+#endif
+    mic.compute(view_of(L.A), left_end, right_end);
+    const PcgResult res = ic_pcg(view_of(L.A), mic, b, x, 1e-10, 1000);
+#ifdef _OPENMP
+    omp_set_num_threads(before);
+#endif
+    EXPECT_TRUE(res.converged);
+    iterations = res.iterations;
+    return x;
+  };
+  const int n = static_cast<int>(L.A.rows());
+  int one = 0, two = 0, whole = 0;
+  const Eigen::VectorXd x1 = solve(L.left_end, L.right_end, 1, one);
+  const Eigen::VectorXd x2 = solve(L.left_end, L.right_end, 2, two);
+  const Eigen::VectorXd xw = solve(n, n, 1, whole);
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(0, std::memcmp(x1.data(), x2.data(), sizeof(double) * x1.size()));
+  EXPECT_EQ(one, whole);
+  EXPECT_LE((xw - x1).norm(), 1e-8 * xw.norm());
+  // blocks that do share an entry are not taken as blocks: the same factor as one block
+  int wrong = 0;
+  const Eigen::VectorXd xx = solve(L.left_end + L.A.rows() / 4, L.right_end, 2, wrong);
+  EXPECT_EQ(wrong, whole);
+  EXPECT_EQ(0, std::memcmp(xx.data(), xw.data(), sizeof(double) * xw.size()));
+}
+
+// Timing of the factor and one application on the banded lattice of the 4 mm tank's size, on the
+// threads OpenMP has: `slosh_unit_tests --gtest_also_run_disabled_tests --gtest_filter=*TimeFactor`
+TEST(Mic, DISABLED_TimeFactor) {
+  const BandedLattice L = banded_lattice(77);
+  const int n = static_cast<int>(L.A.rows());
+  for (bool blocks : {false, true}) {
+    IcPreconditioner mic;
+    const Eigen::VectorXd r = random_vector(n, 3);
+    Eigen::VectorXd z(n);
+    double best_f = 1e9, best_a = 1e9;
+    for (int rep = 0; rep < 20; ++rep) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < 20; ++k)
+        mic.compute(view_of(L.A), blocks ? L.left_end : n, blocks ? L.right_end : n);
+      const auto t1 = std::chrono::steady_clock::now();
+      for (int k = 0; k < 200; ++k) mic.apply(r.data(), z.data());
+      const auto t2 = std::chrono::steady_clock::now();
+      best_f = std::min(best_f, std::chrono::duration<double, std::milli>(t1 - t0).count() / 20);
+      best_a = std::min(best_a, std::chrono::duration<double, std::milli>(t2 - t1).count() / 200);
+    }
+    std::printf("%s: factor %.3f ms, apply %.3f ms (%d rows, %d nonzeros)\n",
+                blocks ? "two blocks" : "one block", best_f, best_a, n,
+                static_cast<int>(L.A.nonZeros()));
+  }
+}
