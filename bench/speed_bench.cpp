@@ -177,6 +177,7 @@ struct Result {
   long steps = 0;
   double simulated_s = 0, particles = 0;
   std::map<std::string, double> stage_s;
+  long pressure_iterations = 0;  // summed over the steps
   Probe probes;
   bool ok() const { return proc.status == 0 && steps > 0; }
   double ms_per_step(const std::string& stage) const {
@@ -214,6 +215,7 @@ class Bench {
         r.steps = j["timing"]["steps"].get<long>();
         r.simulated_s = j["timing"]["simulated_s"].get<double>();
         for (auto& [k, v] : j["timing"]["stages_s"].items()) r.stage_s[k] = v.get<double>();
+        r.pressure_iterations = j["timing"].value("pressure_iterations", 0L);
         // the particles of the fluid state the PPE and the neighbour lists run over
         r.particles = j["particles"]["fluid"].get<double>() + j["particles"]["wall"].get<double>();
       } catch (const std::exception&) {
@@ -363,6 +365,7 @@ std::string pressure_section(Bench& b, const std::string& command) {
         coarsest_per_particle[solvers[k].first] = per_particle;
       rows += "| " + Bench::fmt(l0, 1) + " | " + solvers[k].first + " | " + Bench::fmt(window, 3) +
               " | " + Bench::fmt(r.particles, 0) + " | " + std::to_string(r.steps) + " | " +
+              Bench::fmt(static_cast<double>(r.pressure_iterations) / r.steps, 1) + " | " +
               Bench::fmt(best, 2) + " | " + Bench::fmt(lo, 3) +
               (kRounds > 1 ? " - " + Bench::fmt(hi, 3) : "") + " | " + Bench::fmt(per_particle, 3) +
               " | " + Bench::fmt(per_particle / coarsest_per_particle[solvers[k].first], 2) +
@@ -377,9 +380,12 @@ std::string pressure_section(Bench& b, const std::string& command) {
          "Pressure ms: run.json's pressure stage per step (number density, assembly, solve, "
          "velocity correction), the lower of the rounds; the ratio to ICCG's of the same round "
          "(the rounds' range); per particle: over fluid + wall + dummy particles, and against "
-         "the same solver's at the first spacing.\n\n"
-         "| l0 (mm) | pressure solver | window (s) | particles | steps | pressure ms | / ICCG's | "
-         "us per particle | / first spacing's |\n|---|---|---|---|---|---|---|---|---|\n" +
+         "the same solver's at the first spacing; CG iterations: run.json's pressure_iterations "
+         "per step. MIC(0) is factored for every 10th matrix and carried to those between, the "
+         "AMG hierarchy built for every 10th.\n\n"
+         "| l0 (mm) | pressure solver | window (s) | particles | steps | CG iterations per step | "
+         "pressure ms | / ICCG's | us per particle | / first spacing's |\n"
+         "|---|---|---|---|---|---|---|---|---|---|\n" +
          rows;
 }
 

@@ -175,8 +175,66 @@ void IcPreconditioner::apply(const double* r, double* z) const {
     backward(z, block == 0 ? 0 : left_end_, block == 0 ? left_end_ : right_end_);
 }
 
+void IcPreconditioner::save(StateWriter& w) const {
+  w(n_, left_end_, right_end_, lptr_, lcol_, lval_, uptr_, ucol_, uval_, inv_d_);
+}
+
+void IcPreconditioner::load(StateReader& r) {
+  r(n_, left_end_, right_end_, lptr_, lcol_, lval_, uptr_, ucol_, uval_, inv_d_);
+  const auto n = static_cast<std::size_t>(std::max(n_, 0));
+  if (n_ < 0 || lptr_.size() != n + 1 || uptr_.size() != n + 1 || inv_d_.size() != n)
+    r.fail("MIC: factor arrays of the wrong size");
+  if (left_end_ < 0 || left_end_ > right_end_ || right_end_ > n_)
+    r.fail("MIC: blocks out of range");
+  auto check = [&](const std::vector<int>& ptr, const std::vector<int>& col,
+                   const std::vector<double>& val) {
+    if (ptr[0] != 0 || ptr[n] != static_cast<int>(col.size()) || col.size() != val.size())
+      r.fail("MIC: factor rows of the wrong size");
+    for (std::size_t i = 0; i < n; ++i)
+      if (ptr[i] > ptr[i + 1]) r.fail("MIC: factor rows out of order");
+    for (int c : col)
+      if (c < 0 || c >= n_) r.fail("MIC: factor column out of range");
+  };
+  check(lptr_, lcol_, lval_);
+  check(uptr_, ucol_, uval_);
+  for (auto& w : work_) w.assign(n, 0.0);
+  for (auto& w : where_) w.assign(n, -1);
+}
+
+CarriedIc::CarriedIc(const IcPreconditioner& factor, const CsrView& A,
+                     const std::vector<int>& old_row)
+    : factor_(factor),
+      old_row_(old_row),
+      inv_diag_(static_cast<std::size_t>(A.rows), 0.0),
+      r_old_(static_cast<std::size_t>(factor.rows()), 0.0),
+      z_old_(static_cast<std::size_t>(factor.rows()), 0.0) {
+  if (static_cast<int>(old_row.size()) != A.rows)
+    throw std::logic_error("carried MIC: a row map of the wrong size");
+  for (int i = 0; i < A.rows; ++i) {
+    if (old_row[i] >= factor.rows()) throw std::logic_error("carried MIC: row out of range");
+    if (old_row[i] >= 0) continue;
+    for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k)
+      if (A.col[k] == i) inv_diag_[i] = 1.0 / A.val[k];
+  }
+}
+
+void CarriedIc::apply(const double* r, double* z) const {
+  // the factored matrix's rows that no row maps to take r = 0
+  std::fill(r_old_.begin(), r_old_.end(), 0.0);
+  const int n = static_cast<int>(old_row_.size());
+  for (int i = 0; i < n; ++i)
+    if (old_row_[i] >= 0) r_old_[old_row_[i]] = r[i];
+  factor_.apply(r_old_.data(), z_old_.data());
+  for (int i = 0; i < n; ++i) z[i] = old_row_[i] >= 0 ? z_old_[old_row_[i]] : r[i] * inv_diag_[i];
+}
+
 PcgResult ic_pcg(const CsrView& A, const IcPreconditioner& M, const Eigen::VectorXd& b,
                  Eigen::VectorXd& x, double tolerance, int max_iterations) {
+  return preconditioned_cg(A, M, b, x, tolerance, max_iterations, residual);
+}
+
+PcgResult ic_pcg(const CsrView& A, const CarriedIc& M, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                 double tolerance, int max_iterations) {
   return preconditioned_cg(A, M, b, x, tolerance, max_iterations, residual);
 }
 

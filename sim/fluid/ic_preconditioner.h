@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "sim/fluid/pcg.h"
+#include "sim/io/state_io.h"
 
 namespace slosh {
 
@@ -39,6 +40,9 @@ class IcPreconditioner {
   // z = M^-1 r
   void apply(const double* r, double* z) const;
   int rows() const { return n_; }
+  // the factor, for checkpoints; load checks the arrays against each other (throws through r)
+  void save(StateWriter& w) const;
+  void load(StateReader& r);
 
  private:
   void transpose_lower();  // ucol_, uval_ from lcol_, lval_
@@ -60,9 +64,28 @@ class IcPreconditioner {
   std::vector<int> where_[2];         // column -> the row whose pattern holds it
 };
 
+// The factor of an earlier matrix applied to a later one whose rows are mostly the same particles
+// in another order: row i takes the factored matrix's row old_row[i], or, where that is -1 (the
+// particle was no unknown then), the inverse of its diagonal. Q^T M^-1 Q + D^-1 on those rows:
+// symmetric positive definite. One step's particles move little, so the old factor
+// preconditions the new matrix nearly as well as its own would.
+class CarriedIc {
+ public:
+  CarriedIc(const IcPreconditioner& factor, const CsrView& A, const std::vector<int>& old_row);
+  void apply(const double* r, double* z) const;
+
+ private:
+  const IcPreconditioner& factor_;
+  const std::vector<int>& old_row_;
+  std::vector<double> inv_diag_;  // of A's rows without an old row (0 elsewhere)
+  mutable std::vector<double> r_old_, z_old_;
+};
+
 // Preconditioned CG on A x = b from the x given, until |b - A x| <= tolerance |b|; the sums run in
 // a fixed order (bitwise the same on any number of threads).
 PcgResult ic_pcg(const CsrView& A, const IcPreconditioner& M, const Eigen::VectorXd& b,
                  Eigen::VectorXd& x, double tolerance, int max_iterations);
+PcgResult ic_pcg(const CsrView& A, const CarriedIc& M, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                 double tolerance, int max_iterations);
 
 }  // namespace slosh

@@ -50,13 +50,20 @@ class CgSolver final : public PressureSolver {
       cg_;
 };
 
-// CG preconditioned by MIC(0) (ic_preconditioner.h), factorised anew for each matrix.
+// CG preconditioned by MIC(0) (ic_preconditioner.h). The factor is computed for every
+// refactor-th matrix and carried to those between, each row to its particle's row in the
+// factored matrix (set_unknowns).
 class MicSolver final : public PressureSolver {
  public:
-  explicit MicSolver(double tolerance) : tolerance_(tolerance) {}
+  MicSolver(double tolerance, int refactor)
+      : tolerance_(tolerance), refactor_(std::max(1, refactor)) {}
   void set_blocks(int left_end, int right_end) override {
     left_end_ = left_end;
     right_end_ = right_end;
+  }
+  void set_unknowns(const std::vector<int>& particle_of) override { next_ = particle_of; }
+  void renumber(const std::vector<int>& new_of_old) override {
+    for (int& i : factored_) i = new_of_old[static_cast<std::size_t>(i)];
   }
   void solve(const Eigen::SparseMatrix<double>& A, const Eigen::VectorXd& b,
              Eigen::VectorXd& x) override {
@@ -64,9 +71,28 @@ class MicSolver final : public PressureSolver {
     // symmetric: the column-major arrays are the rows
     const CsrView view{static_cast<int>(A.rows()), A.outerIndexPtr(), A.innerIndexPtr(),
                        A.valuePtr()};
-    ic_.compute(view, left_end_, right_end_);
     const int max_iterations = std::max(1000, 4 * static_cast<int>(A.rows()));
-    const PcgResult res = ic_pcg(view, ic_, b, x, tolerance_, max_iterations);
+    const bool known_rows = static_cast<Eigen::Index>(next_.size()) == A.rows();
+    const bool carry = known_rows && since_factor_ > 0 && since_factor_ < refactor_ &&
+                       static_cast<int>(factored_.size()) == ic_.rows();
+    PcgResult res;
+    if (!carry) {
+      ic_.compute(view, left_end_, right_end_);
+      factored_ = known_rows ? next_ : std::vector<int>();
+      since_factor_ = 0;
+      res = ic_pcg(view, ic_, b, x, tolerance_, max_iterations);
+    } else {
+      int top = 0;
+      for (int i : factored_) top = std::max(top, i + 1);
+      for (int i : next_) top = std::max(top, i + 1);
+      row_of_.assign(static_cast<std::size_t>(top), -1);
+      for (std::size_t r = 0; r < factored_.size(); ++r)
+        row_of_[factored_[r]] = static_cast<int>(r);
+      old_row_.resize(next_.size());
+      for (std::size_t r = 0; r < next_.size(); ++r) old_row_[r] = row_of_[next_[r]];
+      res = ic_pcg(view, CarriedIc(ic_, view, old_row_), b, x, tolerance_, max_iterations);
+    }
+    ++since_factor_;
     iterations_ = res.iterations;
     if (!res.converged)
       throw std::runtime_error("MIC-CG did not converge: residual " +
@@ -74,11 +100,31 @@ class MicSolver final : public PressureSolver {
                                std::to_string(res.iterations) + " iterations");
   }
   std::string name() const override { return "mic"; }
+  void save_state(StateWriter& w) const override {
+    w(since_factor_, factored_);
+    if (since_factor_ > 0) ic_.save(w);
+  }
+  void load_state(StateReader& r, int particles) override {
+    r(since_factor_, factored_);
+    if (since_factor_ < 0) r.fail("MIC: negative step count");
+    for (int i : factored_)
+      if (i < 0 || i >= particles) r.fail("MIC: particle index out of range");
+    if (since_factor_ > 0) {
+      ic_.load(r);
+      if (ic_.rows() != static_cast<int>(factored_.size()))
+        r.fail("MIC: a factor of " + std::to_string(ic_.rows()) + " rows for " +
+               std::to_string(factored_.size()) + " particles");
+    }
+  }
 
  private:
   double tolerance_;
+  int refactor_;
+  int since_factor_ = 0;
   int left_end_ = -1, right_end_ = -1;  // no blocks
   IcPreconditioner ic_;
+  std::vector<int> next_, factored_;  // the particle of each row: next matrix, factored matrix
+  std::vector<int> row_of_, old_row_;
 };
 
 // CG preconditioned by one smoothed-aggregation V-cycle (amg_preconditioner.h). The hierarchy is
@@ -149,10 +195,12 @@ class AmgSolver final : public PressureSolver {
 }  // namespace
 
 std::unique_ptr<PressureSolver> make_pressure_solver(PressureSolverKind kind, double cg_tolerance,
-                                                     IcOrdering ordering, int amg_rebuild) {
+                                                     IcOrdering ordering, int amg_rebuild,
+                                                     int mic_refactor) {
   if (kind == PressureSolverKind::Amg)
     return std::make_unique<AmgSolver>(cg_tolerance, amg_rebuild);
-  if (kind == PressureSolverKind::Mic) return std::make_unique<MicSolver>(cg_tolerance);
+  if (kind == PressureSolverKind::Mic)
+    return std::make_unique<MicSolver>(cg_tolerance, mic_refactor);
   if (kind == PressureSolverKind::Cg) {
     if (ordering == IcOrdering::Amd)
       return std::make_unique<CgSolver<Eigen::AMDOrdering<int>>>(cg_tolerance);

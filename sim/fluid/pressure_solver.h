@@ -54,10 +54,15 @@ enum class IcOrdering { Natural, Amd };
 // preconditions as the straight run does.
 constexpr int kAmgRebuildInterval = 10;
 
+// Matrices solved with one MIC(0) factor before it is computed anew; those between take it row by
+// particle (ic_preconditioner.h, CarriedIc). Part of the checkpoint, as the AMG hierarchy is.
+constexpr int kMicRefactorInterval = 10;
+
 // amg_rebuild: the AMG hierarchy is built for every amg_rebuild-th matrix and reused for those
-// between (1: built for each).
+// between (1: built for each); mic_refactor likewise for the MIC(0) factor.
 std::unique_ptr<PressureSolver> make_pressure_solver(PressureSolverKind kind, double cg_tolerance,
                                                      IcOrdering ordering = IcOrdering::Natural,
-                                                     int amg_rebuild = kAmgRebuildInterval);
+                                                     int amg_rebuild = kAmgRebuildInterval,
+                                                     int mic_refactor = kMicRefactorInterval);
 
 }  // namespace slosh

@@ -88,6 +88,25 @@ TEST(Checkpoint, ResumedAmgRunIsBitwiseBetweenHierarchyRebuilds) {
   expect_same(whole, resumed);
 }
 
+// the MIC(0) factor is carried over several steps (kMicRefactorInterval): a save between two
+// factorisations carries it too
+TEST(Checkpoint, ResumedMicRunIsBitwiseBetweenFactorisations) {
+  SceneDesc sc = breaking_baffle();
+  ASSERT_EQ(sc.pressure_solver, PressureSolverKind::Mic);
+  static_assert(kMicRefactorInterval > 3, "the save below falls between two factorisations");
+  const int before_save = kMicRefactorInterval + 3, after = 2 * kMicRefactorInterval;
+  Simulation whole(sc);
+  for (int k = 0; k < before_save; ++k) whole.step();
+  std::stringstream saved;
+  whole.save_state(saved);
+  for (int k = 0; k < after; ++k) whole.step();
+
+  Simulation resumed(sc);
+  resumed.load_state(saved, "saved state");
+  for (int k = 0; k < after; ++k) resumed.step();
+  expect_same(whole, resumed);
+}
+
 TEST(NeighbourSkin, RunIsBitwiseTheSameWithAnySkin) {
   SceneDesc searched = breaking_baffle(), reused = searched;
   searched.neighbour_skin = 0;  // a search at every use
@@ -177,8 +196,13 @@ TEST(Checkpoint, RefusesAnotherSceneAndATruncatedFile) {
   SceneDesc finer = sc;
   finer.l0 = 0.005;
   EXPECT_NE(load_error(finer, data).find("another scene?"), std::string::npos);
-  EXPECT_NE(load_error(sc, data.substr(0, data.size() / 2)).find("ck.bin: ends early"),
-            std::string::npos);
+  // cut inside a scalar or inside an array (the MIC factor is most of the file after one step)
+  for (const std::size_t cut : {data.size() / 2, data.size() - 4}) {
+    const std::string error = load_error(sc, data.substr(0, cut));
+    EXPECT_TRUE(error.find("ck.bin: ends early") != std::string::npos ||
+                error.find("ck.bin: corrupt array length") != std::string::npos)
+        << error;
+  }
   EXPECT_NE(load_error(sc, "garbage").find("ck.bin:"), std::string::npos);
   EXPECT_EQ(load_error(sc, data), "");
 }

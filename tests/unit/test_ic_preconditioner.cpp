@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #ifdef _OPENMP
@@ -167,6 +169,89 @@ TEST(Mic, TwoBlocksAndTheirBandSolveAlikeOnAnyThreads) {
   const Eigen::VectorXd xx = solve(L.left_end + L.A.rows() / 4, L.right_end, 2, wrong);
   EXPECT_EQ(wrong, whole);
   EXPECT_EQ(0, std::memcmp(xx.data(), xw.data(), sizeof(double) * xw.size()));
+}
+
+// A factor carried to the next matrix: the lattice's weights changed by up to 5 %, its rows in
+// another order, and two of the rows new (no old row): the carried factor stays symmetric
+// positive definite and takes at most a quarter more iterations than the new matrix's own factor.
+TEST(Mic, CarriedFactorPreconditionsTheNextMatrixNearlyAsWell) {
+  const int side = 40, n = side * side;
+  const Eigen::SparseMatrix<double> A0 = lattice_laplacian(side);
+  IcPreconditioner old_factor;
+  old_factor.compute(view_of(A0));
+  // the next matrix: the weights w_ij (1 + 0.05 s_ij), s_ij = s_ji in [-1, 1], the diagonal
+  // following; its row k is the old row old_of[k]
+  const Eigen::VectorXd noise = random_vector(n, 5);
+  std::vector<Eigen::Triplet<double>> t;
+  Eigen::VectorXd diag = Eigen::VectorXd::Zero(n);
+  for (int c = 0; c < n; ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A0, c); it; ++it) {
+      const int r = static_cast<int>(it.row());
+      if (r == c) continue;
+      const double w = it.value() * (1 + 0.025 * (noise[r] + noise[c]));
+      t.emplace_back(r, c, w);
+      diag[r] -= w;
+    }
+  for (int i = 0; i < n; ++i) t.emplace_back(i, i, diag[i] + A0.col(i).sum());
+  Eigen::SparseMatrix<double> B(n, n);
+  B.setFromTriplets(t.begin(), t.end());
+  std::vector<int> old_of(n);  // the old rows in another order: blocks of 7 reversed
+  for (int k = 0; k < n; ++k) old_of[k] = k;
+  for (int k = 0; k + 7 <= n; k += 7) std::reverse(old_of.begin() + k, old_of.begin() + k + 7);
+  Eigen::PermutationMatrix<Eigen::Dynamic> perm(n);
+  for (int k = 0; k < n; ++k) perm.indices()[old_of[k]] = k;
+  Eigen::SparseMatrix<double> A1;
+  A1 = B.twistedBy(perm);
+  A1.makeCompressed();
+  std::vector<int> old_row(old_of);
+  old_row[3] = old_row[n / 2] = -1;  // particles that were on the surface before
+
+  const CarriedIc carried(old_factor, view_of(A1), old_row);
+  for (unsigned seed = 0; seed < 3; ++seed) {
+    const Eigen::VectorXd u = random_vector(n, 30 + seed), v = random_vector(n, 40 + seed);
+    Eigen::VectorXd Bu(n), Bv(n);
+    carried.apply(u.data(), Bu.data());
+    carried.apply(v.data(), Bv.data());
+    const double a = v.dot(Bu), b = u.dot(Bv);
+    EXPECT_NEAR(a, b, 1e-12 * (std::abs(a) + std::abs(b)));
+    EXPECT_GT(u.dot(Bu), 0.0);
+  }
+  const Eigen::VectorXd b = random_vector(n, 9);
+  Eigen::VectorXd x_carried = Eigen::VectorXd::Zero(n), x_own = Eigen::VectorXd::Zero(n);
+  const PcgResult with_carried = ic_pcg(view_of(A1), carried, b, x_carried, 1e-10, 1000);
+  IcPreconditioner own;
+  own.compute(view_of(A1));
+  const PcgResult with_own = ic_pcg(view_of(A1), own, b, x_own, 1e-10, 1000);
+  ASSERT_TRUE(with_carried.converged);
+  ASSERT_TRUE(with_own.converged);
+  EXPECT_LE(4 * with_carried.iterations, 5 * with_own.iterations);
+  EXPECT_LE((x_carried - x_own).norm(), 1e-8 * x_own.norm());
+  std::printf("carried factor: %d iterations, the matrix's own: %d\n", with_carried.iterations,
+              with_own.iterations);
+}
+
+// The factor saved and read back applies bitwise as before; a cut file is refused.
+TEST(Mic, FactorSavedAndLoadedAppliesBitwiseTheSame) {
+  const BandedLattice L = banded_lattice(30);
+  IcPreconditioner mic;
+  mic.compute(view_of(L.A), L.left_end, L.right_end);
+  std::stringstream saved;
+  StateWriter w(saved);
+  mic.save(w);
+  const std::string bytes = saved.str();
+  IcPreconditioner back;
+  std::stringstream in(bytes);
+  StateReader r(in, "saved factor");
+  back.load(r);
+  const Eigen::VectorXd v = random_vector(L.A.rows(), 2);
+  Eigen::VectorXd z1(L.A.rows()), z2(L.A.rows());
+  mic.apply(v.data(), z1.data());
+  back.apply(v.data(), z2.data());
+  EXPECT_EQ(0, std::memcmp(z1.data(), z2.data(), sizeof(double) * z1.size()));
+  std::stringstream cut(bytes.substr(0, bytes.size() / 2));
+  StateReader rc(cut, "cut factor");
+  IcPreconditioner none;
+  EXPECT_THROW(none.load(rc), std::runtime_error);
 }
 
 // Timing of the factor and one application on the banded lattice of the 4 mm tank's size, on the
