@@ -55,7 +55,7 @@ bool unknown_command(int argc, char** argv, const CLI::App& app, std::string& wo
 }
 
 int slosh_main(int argc, char** argv) {
-  slosh::app::wait_passively(argv);  // before anything else: it may restart the program
+  slosh::app::wait_briefly(argv);  // before anything else: it may restart the program
   CLI::App app{
       "slosh: 2D MPS-FSI sloshing simulator (Yang et al. 2018) for a rolling tank with an "
       "elastic baffle, with a headless renderer."};
@@ -85,9 +85,9 @@ int slosh_main(int argc, char** argv) {
       ->allow_extra_args(false);
   run->add_flag("--no-render", no_render, "skip frames and video (snapshots are still written)");
   run->add_option("--threads,-j", threads,
-                  "OpenMP threads (default: OMP_NUM_THREADS if set, else the cores the 1-min load "
-                  "average leaves free, at least 1); the threads wait passively at barriers "
-                  "(OMP_WAIT_POLICY=passive) unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set")
+                  "OpenMP threads (default: OMP_NUM_THREADS if set, else the cores that are free "
+                  "at the start, at least 1); the threads spin briefly at barriers, then sleep "
+                  "(GOMP_SPINCOUNT=1000) unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set")
       ->check(CLI::Range(1, 1024))
       ->type_name("N");
   run->add_option("--checkpoint-every", checkpoint_min,

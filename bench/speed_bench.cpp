@@ -73,7 +73,8 @@ struct Process {
 };
 
 // Runs argv (argv[0] the program) with stdout and stderr into log; waits for it.
-Process run_process(const std::vector<std::string>& args, const fs::path& log) {
+Process run_process(const std::vector<std::string>& args, const fs::path& log,
+                    const std::vector<std::string>& env = {}) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
@@ -84,6 +85,10 @@ Process run_process(const std::vector<std::string>& args, const fs::path& log) {
     if (fd >= 0) {
       dup2(fd, 1);
       dup2(fd, 2);
+    }
+    for (const std::string& e : env) {
+      const auto eq = e.find('=');
+      setenv(e.substr(0, eq).c_str(), e.substr(eq + 1).c_str(), 1);
     }
     execv(argv[0], argv.data());
     _exit(127);
@@ -193,8 +198,10 @@ class Bench {
   explicit Bench(Options o) : o_(std::move(o)) { fs::create_directories(o_.out); }
 
   // one `slosh run` of scene with the given settings into OUT/name
+  // env: NAME=VALUE set for the run
   Result run(const std::string& name, const std::string& scene,
-             const std::vector<std::string>& sets, int threads, bool render = false) {
+             const std::vector<std::string>& sets, int threads, bool render = false,
+             const std::vector<std::string>& env = {}) {
     const fs::path dir = fs::path(o_.out) / name;
     fs::remove_all(dir);
     std::vector<std::string> args = {o_.slosh, "run", std::string(SLOSH_SOURCE_DIR) + "/" + scene,
@@ -206,7 +213,7 @@ class Bench {
     fs::create_directories(dir);
     Result r;
     r.label = name;
-    r.proc = run_process(args, dir / "slosh.log");
+    r.proc = run_process(args, dir / "slosh.log", env);
     std::ifstream rj(dir / "run.json");
     if (rj) {
       json j;
@@ -483,9 +490,22 @@ std::string busy_section(Bench& b, const std::string& command) {
   const double window = 0.5 * b.options().scale;
   const std::vector<std::string> base = {"time.end=" + Bench::fmt(window, 4)};
   std::string rows;
-  for (int threads : {1, 2, 0}) {
-    const std::string t = threads ? std::to_string(threads) : "default";
-    const Result quiet = b.run("busy-quiet-" + t, "scenes/baffle_les.json", base, threads);
+  struct Case {
+    std::string label;
+    int threads;
+    std::vector<std::string> env;
+  };
+  const std::vector<Case> cases = {
+      {"1", 1, {}},
+      {"2", 2, {}},
+      {"2, no spin (OMP_WAIT_POLICY=passive)", 2, {"OMP_WAIT_POLICY=passive"}},
+      {"2, libgomp's own spin (GOMP_SPINCOUNT=300000)", 2, {"GOMP_SPINCOUNT=300000"}},
+      {"default", 0, {}}};
+  for (const Case& c : cases) {
+    const int threads = c.threads;
+    const std::string t = std::to_string(&c - cases.data());
+    const Result quiet =
+        b.run("busy-quiet-" + t, "scenes/baffle_les.json", base, threads, false, c.env);
     // the other job: a two-thread run of the same scene, long enough to outlast the measured one
     const fs::path other = fs::path(b.options().out) / "busy-other";
     fs::remove_all(other);
@@ -501,20 +521,23 @@ std::string busy_section(Bench& b, const std::string& command) {
       _exit(127);
     }
     sleep(2);  // let it get past its set-up
-    const Result busy = b.run("busy-loaded-" + t, "scenes/baffle_les.json", base, threads);
+    const Result busy =
+        b.run("busy-loaded-" + t, "scenes/baffle_les.json", base, threads, false, c.env);
     if (pid > 0) {
       kill(pid, SIGKILL);
       waitpid(pid, nullptr, 0);
     }
-    rows += "| " + t + " | " + Bench::fmt(quiet.proc.wall_s, 2) + " | " +
+    rows += "| " + c.label + " | " + Bench::fmt(quiet.proc.wall_s, 2) + " | " +
             Bench::fmt(busy.proc.wall_s, 2) + " | " +
             Bench::fmt(busy.proc.wall_s / quiet.proc.wall_s, 2) + " |\n";
   }
   return context("Written by bench/speed_bench.cpp:", command) +
          "`scenes/baffle_les.json` at l0 = 4 mm from rest to t = " + Bench::fmt(window, 2) +
          " s, rendering off, once on a quiet machine and once while another `slosh run` of the "
-         "same scene on two threads keeps both cores busy. \"default\": no --threads (slosh "
-         "picks).\n\n| threads | quiet wall s | busy wall s | busy / quiet |\n|---|---|---|---|\n" +
+         "same scene on two threads keeps both cores busy. Threads wait at barriers as slosh "
+         "sets it (a brief spin, GOMP_SPINCOUNT=1000) unless the row says otherwise; "
+         "\"default\": no --threads (slosh picks the free cores).\n\n"
+         "| threads | quiet wall s | busy wall s | busy / quiet |\n|---|---|---|---|\n" +
          rows;
 }
 
