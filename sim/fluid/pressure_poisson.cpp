@@ -1,5 +1,7 @@
 #include "sim/fluid/pressure_poisson.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -195,15 +197,28 @@ void assemble_ppe(const NeighbourList& nl, const ParticleState& s, const Eigen::
   // Ascending columns, as Eigen's sparse storage requires: row r's entries go to their columns'
   // rows in the order of r. The pattern and the weights are symmetric (w_lap of r_ij = r_ji), so
   // the transpose is A itself.
+  // Each thread fills the rows of its share in full (the same entries on any number of threads).
   sys.row_next.assign(sys.row_start.begin(), sys.row_start.end() - 1);
-  for (int r = 0; r < rows; ++r)
-    for (int k = outer[r]; k < outer[r + 1]; ++k) {
-      const int c = scratch_col[k];
-      const int at = sys.row_next[c]++;
-      if (at >= outer[c + 1]) throw std::logic_error("PPE: the neighbour pattern is not symmetric");
-      inner[at] = r;
-      value[at] = scratch_value[k];
-    }
+  bool symmetric = true;
+#pragma omp parallel reduction(&& : symmetric)
+  {
+    const int share = omp_get_thread_num(), shares = omp_get_num_threads();
+    const int first = static_cast<int>(static_cast<long>(rows) * share / shares);
+    const int end = static_cast<int>(static_cast<long>(rows) * (share + 1) / shares);
+    for (int r = 0; r < rows; ++r)
+      for (int k = outer[r]; k < outer[r + 1]; ++k) {
+        const int c = scratch_col[k];
+        if (c < first || c >= end) continue;
+        const int at = sys.row_next[c]++;
+        if (at >= outer[c + 1]) {
+          symmetric = false;
+          continue;
+        }
+        inner[at] = r;
+        value[at] = scratch_value[k];
+      }
+  }
+  if (!symmetric) throw std::logic_error("PPE: the neighbour pattern is not symmetric");
 }
 
 void solve_ppe(PpeSystem& sys, PressureSolver& solver, Eigen::VectorXd& p) {
