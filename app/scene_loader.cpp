@@ -336,6 +336,15 @@ std::vector<KeySpec> make_schema() {
     k.lo = ge(1e-14);
     k.hi = lt(1e-2);
   }
+  {
+    KeySpec& k =
+        add("pressure.preconditioner_interval", KeyType::Integer, d.preconditioner_interval, "",
+            "mic, amg: matrices solved with one preconditioner (the MIC(0) factor, the AMG "
+            "hierarchy) before it is built anew, those between taking it row by particle "
+            "(1: built for each); the speed changes, the results only by the tolerance");
+    k.lo = ge(1);
+    k.hi = le(1000);
+  }
 
   add("collision", KeyType::Section, json::object(), "", "collision correction (Eqs. 28-31)");
   {
@@ -1122,6 +1131,7 @@ SceneDesc to_scene_desc(const json& r) {
                                           : PressureSolverKind::Cholmod;
   }
   d.cg_tolerance = r["pressure"]["cg_tolerance"];
+  d.preconditioner_interval = r["pressure"]["preconditioner_interval"];
   d.collision_distance = r["collision"]["distance"];
   d.collision_restitution = r["collision"]["restitution"];
   if (!r["collision"]["wall_distance"].is_null())

@@ -388,8 +388,8 @@ std::string pressure_section(Bench& b, const std::string& command) {
          "velocity correction), the lower of the rounds; the ratio to ICCG's of the same round "
          "(the rounds' range); per particle: over fluid + wall + dummy particles, and against "
          "the same solver's at the first spacing; CG iterations: run.json's pressure_iterations "
-         "per step. MIC(0) is factored for every 10th matrix and carried to those between, the "
-         "AMG hierarchy built for every 10th.\n\n"
+         "per step. The MIC(0) factor and the AMG hierarchy are built for every 10th matrix "
+         "(pressure.preconditioner_interval) and reused for those between.\n\n"
          "| l0 (mm) | pressure solver | window (s) | particles | steps | CG iterations per step | "
          "pressure ms | / ICCG's | us per particle | / first spacing's |\n"
          "|---|---|---|---|---|---|---|---|---|---|\n" +

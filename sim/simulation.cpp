@@ -309,7 +309,8 @@ struct Simulation::Impl {
     ws.nl.set_box(Eigen::Vector2d(-margin, -margin),
                   Eigen::Vector2d(m.layout.width + margin, m.layout.height + margin), m.kc.re,
                   m.kc_lap.re, m.sc.neighbour_skin * m.sc.l0);
-    solver = make_pressure_solver(m.sc.pressure_solver, m.sc.cg_tolerance);
+    solver = make_pressure_solver(m.sc.pressure_solver, m.sc.cg_tolerance, IcOrdering::Natural,
+                                  m.sc.preconditioner_interval);
     // the solids' own contact with the tank's inner faces (loose pieces; solid_wall_contact.h)
     SolidWallContact walls;
     walls.enabled = true;

@@ -105,6 +105,7 @@ struct SceneDesc {
   // at 1e-8 the tip's range at a fixed 1e-4 s lay 7 % off 1e-9 and 1e-10; at the adaptive step
   // 1e-9 to 1e-11 and CHOLMOD agree within 3 % (VALIDATION.md 'cg-tolerance')
   double cg_tolerance = 1e-8;
+  int preconditioner_interval = 10;               // matrices per MIC(0) factor / AMG hierarchy
   double collision_distance = 0.5;                // in units of l0 (Eqs. 28-31)
   std::optional<double> collision_wall_distance;  // in l0, against walls; unset: collision_distance
   double collision_restitution = 0.2;

@@ -195,12 +195,9 @@ class AmgSolver final : public PressureSolver {
 }  // namespace
 
 std::unique_ptr<PressureSolver> make_pressure_solver(PressureSolverKind kind, double cg_tolerance,
-                                                     IcOrdering ordering, int amg_rebuild,
-                                                     int mic_refactor) {
-  if (kind == PressureSolverKind::Amg)
-    return std::make_unique<AmgSolver>(cg_tolerance, amg_rebuild);
-  if (kind == PressureSolverKind::Mic)
-    return std::make_unique<MicSolver>(cg_tolerance, mic_refactor);
+                                                     IcOrdering ordering, int interval) {
+  if (kind == PressureSolverKind::Amg) return std::make_unique<AmgSolver>(cg_tolerance, interval);
+  if (kind == PressureSolverKind::Mic) return std::make_unique<MicSolver>(cg_tolerance, interval);
   if (kind == PressureSolverKind::Cg) {
     if (ordering == IcOrdering::Amd)
       return std::make_unique<CgSolver<Eigen::AMDOrdering<int>>>(cg_tolerance);

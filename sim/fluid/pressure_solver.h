@@ -49,20 +49,13 @@ class PressureSolver {
 // recompute every step (the pattern changes with the neighbours).
 enum class IcOrdering { Natural, Amd };
 
-// Matrices solved with one AMG hierarchy before it is built anew; in between only the finest
-// level takes the new matrix. The hierarchy is part of the checkpoint, so a resumed run
-// preconditions as the straight run does.
-constexpr int kAmgRebuildInterval = 10;
-
-// Matrices solved with one MIC(0) factor before it is computed anew; those between take it row by
-// particle (ic_preconditioner.h, CarriedIc). Part of the checkpoint, as the AMG hierarchy is.
-constexpr int kMicRefactorInterval = 10;
-
-// amg_rebuild: the AMG hierarchy is built for every amg_rebuild-th matrix and reused for those
-// between (1: built for each); mic_refactor likewise for the MIC(0) factor.
+// interval: the matrices solved with one preconditioner before it is built anew (the scene's
+// pressure.preconditioner_interval; 1: built for each). Between, the MIC(0) factor is carried row
+// by particle (ic_preconditioner.h, CarriedIc) and only the AMG hierarchy's finest level takes the
+// new matrix. Either is part of the checkpoint, so a resumed run preconditions as the straight
+// run does.
 std::unique_ptr<PressureSolver> make_pressure_solver(PressureSolverKind kind, double cg_tolerance,
                                                      IcOrdering ordering = IcOrdering::Natural,
-                                                     int amg_rebuild = kAmgRebuildInterval,
-                                                     int mic_refactor = kMicRefactorInterval);
+                                                     int interval = 10);
 
 }  // namespace slosh

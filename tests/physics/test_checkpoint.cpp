@@ -69,13 +69,13 @@ TEST(Checkpoint, ResumedRunIsBitwiseTheUninterruptedOneAfterBondsBroke) {
   expect_same(whole, resumed);
 }
 
-// the AMG hierarchy is reused over several steps (kAmgRebuildInterval): a save between two
-// rebuilds carries it, so the resumed run preconditions as the straight one does
+// the AMG hierarchy is reused over several steps (pressure.preconditioner_interval): a save
+// between two rebuilds carries it, so the resumed run preconditions as the straight one does
 TEST(Checkpoint, ResumedAmgRunIsBitwiseBetweenHierarchyRebuilds) {
   SceneDesc sc = breaking_baffle();
   sc.pressure_solver = PressureSolverKind::Amg;
-  static_assert(kAmgRebuildInterval > 3, "the save below falls between two rebuilds");
-  const int before_save = kAmgRebuildInterval + 3, after = 2 * kAmgRebuildInterval;
+  ASSERT_GT(sc.preconditioner_interval, 3) << "the save below falls between two rebuilds";
+  const int before_save = sc.preconditioner_interval + 3, after = 2 * sc.preconditioner_interval;
   Simulation whole(sc);
   for (int k = 0; k < before_save; ++k) whole.step();
   std::stringstream saved;
@@ -88,13 +88,13 @@ TEST(Checkpoint, ResumedAmgRunIsBitwiseBetweenHierarchyRebuilds) {
   expect_same(whole, resumed);
 }
 
-// the MIC(0) factor is carried over several steps (kMicRefactorInterval): a save between two
-// factorisations carries it too
+// the MIC(0) factor is carried over several steps (pressure.preconditioner_interval): a save
+// between two factorisations carries it too
 TEST(Checkpoint, ResumedMicRunIsBitwiseBetweenFactorisations) {
   SceneDesc sc = breaking_baffle();
   ASSERT_EQ(sc.pressure_solver, PressureSolverKind::Mic);
-  static_assert(kMicRefactorInterval > 3, "the save below falls between two factorisations");
-  const int before_save = kMicRefactorInterval + 3, after = 2 * kMicRefactorInterval;
+  ASSERT_GT(sc.preconditioner_interval, 3) << "the save below falls between two factorisations";
+  const int before_save = sc.preconditioner_interval + 3, after = 2 * sc.preconditioner_interval;
   Simulation whole(sc);
   for (int k = 0; k < before_save; ++k) whole.step();
   std::stringstream saved;
