@@ -2,7 +2,7 @@
 # The summary table of VALIDATION.md and README.md ("Status"), made by running the tests that
 # measure each case of ../shared/VALIDATION.md: each reports its figure through
 # tests/validation_report.h into one file, and this script turns the lines into the table.
-# Runs the physics and unit tests of cases 1 and 3-8 and the `validation` label (2, 9, 11-13);
+# Runs the physics and unit tests of cases 1 and 4-8 and the `validation` label (2, 3, 9, 11-13);
 # about half an hour on two cores. Case 10 (convergence) is a study, not a test: its row says so.
 #   bash scripts/validation-summary.sh [BUILD_DIR]     (default: build; BUILD_DIR must be built)
 #   JOBS=N   tests at a time (default 2)
@@ -18,7 +18,7 @@ trap 'rm -f "$report"' EXIT
 fast='Hydrostatic\.Pressure|FreeDecay\.|BaffleVibration|BaffleStatics|RigidRotationGivesNoStress|GrayMonaghanSwift|PulledBar'
 export SLOSH_VALIDATION_REPORT="$report" OMP_NUM_THREADS=1
 status=0
-ctest --test-dir "$BUILD" -R "$fast" -j "$JOBS" --output-on-failure || status=1
+ctest --test-dir "$BUILD" -R "$fast" -LE validation -j "$JOBS" --output-on-failure || status=1
 [ -n "${FAST:-}" ] || ctest --test-dir "$BUILD" -L validation -j "$JOBS" --output-on-failure || status=1
 
 # case number, then "reference; tolerance" as ../shared/VALIDATION.md states it
