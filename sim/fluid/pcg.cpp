@@ -29,13 +29,46 @@ double pcg_dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return s;
 }
 
-void pcg_multiply(const CsrView& A, const double* x, double* y) {
-#pragma omp parallel for schedule(static) if (A.rows >= kParallelRows)
-  for (int i = 0; i < A.rows; ++i) {
+double pcg_multiply_dot(const CsrView& A, const double* p, double* q) {
+  const int n = A.rows;
+  const int chunks = (n + kDotChunk - 1) / kDotChunk;
+  std::vector<double> part(static_cast<std::size_t>(chunks), 0.0);
+#pragma omp parallel for schedule(static) if (n >= kParallelRows)
+  for (int c = 0; c < chunks; ++c) {
+    const int lo = c * kDotChunk, hi = std::min(n, lo + kDotChunk);
     double s = 0;
-    for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k) s += A.val[k] * x[A.col[k]];
-    y[i] = s;
+    for (int i = lo; i < hi; ++i) {
+      double row = 0;
+      for (int k = A.ptr[i]; k < A.ptr[i + 1]; ++k) row += A.val[k] * p[A.col[k]];
+      q[i] = row;
+      s += p[i] * row;
+    }
+    part[static_cast<std::size_t>(c)] = s;
   }
+  double s = 0;
+  for (double v : part) s += v;
+  return s;
+}
+
+double pcg_update(double alpha, const Eigen::VectorXd& p, const Eigen::VectorXd& q,
+                  Eigen::VectorXd& x, Eigen::VectorXd& r) {
+  const int n = static_cast<int>(r.size());
+  const int chunks = (n + kDotChunk - 1) / kDotChunk;
+  std::vector<double> part(static_cast<std::size_t>(chunks), 0.0);
+#pragma omp parallel for schedule(static) if (n >= kParallelRows)
+  for (int c = 0; c < chunks; ++c) {
+    const int lo = c * kDotChunk, hi = std::min(n, lo + kDotChunk);
+    double s = 0;
+    for (int i = lo; i < hi; ++i) {
+      x[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+      s += r[i] * r[i];
+    }
+    part[static_cast<std::size_t>(c)] = s;
+  }
+  double s = 0;
+  for (double v : part) s += v;
+  return s;
 }
 
 }  // namespace slosh

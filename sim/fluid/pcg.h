@@ -26,8 +26,11 @@ struct PcgResult {
 
 // a . b, over fixed chunks of rows added in order
 double pcg_dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b);
-// y = A x
-void pcg_multiply(const CsrView& A, const double* x, double* y);
+// q = A p, and p . q as pcg_dot sums it: one pass
+double pcg_multiply_dot(const CsrView& A, const double* p, double* q);
+// x += alpha p, r -= alpha q, and r . r as pcg_dot sums it: one pass
+double pcg_update(double alpha, const Eigen::VectorXd& p, const Eigen::VectorXd& q,
+                  Eigen::VectorXd& x, Eigen::VectorXd& r);
 
 // CG from the x given; initial_residual(A, x, b, r) writes r = b - A x (each caller keeps its own
 // summation order, on which the iterates depend bitwise).
@@ -56,12 +59,9 @@ PcgResult preconditioned_cg(const CsrView& A, const Preconditioner& M, const Eig
   p = z;
   double rz = pcg_dot(r, z);
   while (res.iterations < max_iterations) {
-    pcg_multiply(A, p.data(), q.data());
-    const double alpha = rz / pcg_dot(p, q);
-    x += alpha * p;
-    r -= alpha * q;
+    const double alpha = rz / pcg_multiply_dot(A, p.data(), q.data());
     ++res.iterations;
-    rr = pcg_dot(r, r);
+    rr = pcg_update(alpha, p, q, x, r);
     if (rr <= threshold) {
       res.converged = true;
       break;
