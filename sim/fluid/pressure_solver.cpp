@@ -4,12 +4,43 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "sim/fluid/amg_preconditioner.h"
 #include "sim/fluid/ic_preconditioner.h"
 
 namespace slosh {
 namespace {
+
+// For each row of the next matrix (the particle of each: next), its row in an earlier matrix
+// (earlier: the particle of each of its rows), or -1 where the particle had none there.
+void rows_in_earlier(const std::vector<int>& earlier, const std::vector<int>& next,
+                     std::vector<int>& row_of, std::vector<int>& out) {
+  int top = 0;
+  for (int i : earlier) top = std::max(top, i + 1);
+  for (int i : next) top = std::max(top, i + 1);
+  row_of.assign(static_cast<std::size_t>(top), -1);
+  for (std::size_t r = 0; r < earlier.size(); ++r) row_of[earlier[r]] = static_cast<int>(r);
+  out.resize(next.size());
+  for (std::size_t r = 0; r < next.size(); ++r) out[r] = row_of[next[r]];
+}
+
+// The checkpointed part that the carrying solvers share: the matrices solved since the
+// preconditioner was built and the particle of each row it refers to.
+void load_carry(StateReader& r, int particles, const char* solver, int& since,
+                std::vector<int>& rows) {
+  r(since, rows);
+  if (since < 0) r.fail(std::string(solver) + ": negative step count");
+  for (int i : rows)
+    if (i < 0 || i >= particles) r.fail(std::string(solver) + ": particle index out of range");
+}
+
+void require_convergence(const PcgResult& res, const char* solver) {
+  if (!res.converged)
+    throw std::runtime_error(std::string(solver) + " did not converge: residual " +
+                             std::to_string(res.relative_residual) + " after " +
+                             std::to_string(res.iterations) + " iterations");
+}
 
 class CholmodSolver final : public PressureSolver {
  public:
@@ -82,22 +113,12 @@ class MicSolver final : public PressureSolver {
       since_factor_ = 0;
       res = ic_pcg(view, ic_, b, x, tolerance_, max_iterations);
     } else {
-      int top = 0;
-      for (int i : factored_) top = std::max(top, i + 1);
-      for (int i : next_) top = std::max(top, i + 1);
-      row_of_.assign(static_cast<std::size_t>(top), -1);
-      for (std::size_t r = 0; r < factored_.size(); ++r)
-        row_of_[factored_[r]] = static_cast<int>(r);
-      old_row_.resize(next_.size());
-      for (std::size_t r = 0; r < next_.size(); ++r) old_row_[r] = row_of_[next_[r]];
+      rows_in_earlier(factored_, next_, row_of_, old_row_);
       res = ic_pcg(view, CarriedIc(ic_, view, old_row_), b, x, tolerance_, max_iterations);
     }
     ++since_factor_;
     iterations_ = res.iterations;
-    if (!res.converged)
-      throw std::runtime_error("MIC-CG did not converge: residual " +
-                               std::to_string(res.relative_residual) + " after " +
-                               std::to_string(res.iterations) + " iterations");
+    require_convergence(res, "MIC-CG");
   }
   std::string name() const override { return "mic"; }
   void save_state(StateWriter& w) const override {
@@ -105,10 +126,7 @@ class MicSolver final : public PressureSolver {
     if (since_factor_ > 0) ic_.save(w);
   }
   void load_state(StateReader& r, int particles) override {
-    r(since_factor_, factored_);
-    if (since_factor_ < 0) r.fail("MIC: negative step count");
-    for (int i : factored_)
-      if (i < 0 || i >= particles) r.fail("MIC: particle index out of range");
+    load_carry(r, particles, "MIC", since_factor_, factored_);
     if (since_factor_ > 0) {
       ic_.load(r);
       if (ic_.rows() != static_cast<int>(factored_.size()))
@@ -149,14 +167,7 @@ class AmgSolver final : public PressureSolver {
       amg_.setup(view);
       since_setup_ = 0;
     } else {
-      // the rows of this matrix in the last one, by particle
-      int top = 0;
-      for (int i : current_) top = std::max(top, i + 1);
-      for (int i : next_) top = std::max(top, i + 1);
-      row_of_.assign(static_cast<std::size_t>(top), -1);
-      for (std::size_t r = 0; r < current_.size(); ++r) row_of_[current_[r]] = static_cast<int>(r);
-      previous_.resize(next_.size());
-      for (std::size_t r = 0; r < next_.size(); ++r) previous_[r] = row_of_[next_[r]];
+      rows_in_earlier(current_, next_, row_of_, previous_);
       amg_.reset_finest(view, &previous_);
     }
     ++since_setup_;
@@ -164,10 +175,7 @@ class AmgSolver final : public PressureSolver {
     const int max_iterations = std::max(1000, static_cast<int>(A.rows()));
     const PcgResult res = amg_pcg(view, amg_, b, x, tolerance_, max_iterations);
     iterations_ = res.iterations;
-    if (!res.converged)
-      throw std::runtime_error("AMG-CG did not converge: residual " +
-                               std::to_string(res.relative_residual) + " after " +
-                               std::to_string(res.iterations) + " iterations");
+    require_convergence(res, "AMG-CG");
   }
   std::string name() const override { return "amg"; }
   int levels() const override { return amg_.levels(); }
@@ -176,10 +184,7 @@ class AmgSolver final : public PressureSolver {
     if (since_setup_ > 0) amg_.save(w);
   }
   void load_state(StateReader& r, int particles) override {
-    r(since_setup_, current_);
-    if (since_setup_ < 0) r.fail("AMG: negative step count");
-    for (int i : current_)
-      if (i < 0 || i >= particles) r.fail("AMG: particle index out of range");
+    load_carry(r, particles, "AMG", since_setup_, current_);
     if (since_setup_ > 0) amg_.load(r);
   }
 

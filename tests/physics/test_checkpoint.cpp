@@ -69,42 +69,27 @@ TEST(Checkpoint, ResumedRunIsBitwiseTheUninterruptedOneAfterBondsBroke) {
   expect_same(whole, resumed);
 }
 
-// the AMG hierarchy is reused over several steps (pressure.preconditioner_interval): a save
-// between two rebuilds carries it, so the resumed run preconditions as the straight one does
-TEST(Checkpoint, ResumedAmgRunIsBitwiseBetweenHierarchyRebuilds) {
-  SceneDesc sc = breaking_baffle();
-  sc.pressure_solver = PressureSolverKind::Amg;
-  ASSERT_GT(sc.preconditioner_interval, 3) << "the save below falls between two rebuilds";
-  const int before_save = sc.preconditioner_interval + 3, after = 2 * sc.preconditioner_interval;
-  Simulation whole(sc);
-  for (int k = 0; k < before_save; ++k) whole.step();
-  std::stringstream saved;
-  whole.save_state(saved);
-  for (int k = 0; k < after; ++k) whole.step();
+// The MIC(0) factor and the AMG hierarchy are reused over several steps
+// (pressure.preconditioner_interval): a save between two builds carries them, so the resumed run
+// preconditions as the straight one does
+TEST(Checkpoint, ResumedRunIsBitwiseBetweenPreconditionerBuilds) {
+  for (PressureSolverKind kind : {PressureSolverKind::Mic, PressureSolverKind::Amg}) {
+    SCOPED_TRACE(kind == PressureSolverKind::Mic ? "mic" : "amg");
+    SceneDesc sc = breaking_baffle();
+    sc.pressure_solver = kind;
+    ASSERT_GT(sc.preconditioner_interval, 3) << "the save below falls between two builds";
+    const int before_save = sc.preconditioner_interval + 3, after = 2 * sc.preconditioner_interval;
+    Simulation whole(sc);
+    for (int k = 0; k < before_save; ++k) whole.step();
+    std::stringstream saved;
+    whole.save_state(saved);
+    for (int k = 0; k < after; ++k) whole.step();
 
-  Simulation resumed(sc);
-  resumed.load_state(saved, "saved state");
-  for (int k = 0; k < after; ++k) resumed.step();
-  expect_same(whole, resumed);
-}
-
-// the MIC(0) factor is carried over several steps (pressure.preconditioner_interval): a save
-// between two factorisations carries it too
-TEST(Checkpoint, ResumedMicRunIsBitwiseBetweenFactorisations) {
-  SceneDesc sc = breaking_baffle();
-  ASSERT_EQ(sc.pressure_solver, PressureSolverKind::Mic);
-  ASSERT_GT(sc.preconditioner_interval, 3) << "the save below falls between two factorisations";
-  const int before_save = sc.preconditioner_interval + 3, after = 2 * sc.preconditioner_interval;
-  Simulation whole(sc);
-  for (int k = 0; k < before_save; ++k) whole.step();
-  std::stringstream saved;
-  whole.save_state(saved);
-  for (int k = 0; k < after; ++k) whole.step();
-
-  Simulation resumed(sc);
-  resumed.load_state(saved, "saved state");
-  for (int k = 0; k < after; ++k) resumed.step();
-  expect_same(whole, resumed);
+    Simulation resumed(sc);
+    resumed.load_state(saved, "saved state");
+    for (int k = 0; k < after; ++k) resumed.step();
+    expect_same(whole, resumed);
+  }
 }
 
 TEST(NeighbourSkin, RunIsBitwiseTheSameWithAnySkin) {

@@ -3,6 +3,8 @@
 // a free surface; and the helpers the preconditioner tests share.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Sparse>
 #include <cmath>
 #include <random>
@@ -46,6 +48,20 @@ inline Eigen::VectorXd random_vector(Eigen::Index n, unsigned seed) {
   Eigen::VectorXd v(n);
   for (Eigen::Index i = 0; i < n; ++i) v[i] = u(gen);
   return v;
+}
+
+// M^-1 (apply(r, z): z = M^-1 r on n rows) symmetric to round-off and positive, on random pairs
+template <class Apply>
+void expect_symmetric_positive_definite(Apply apply, Eigen::Index n, unsigned seed) {
+  for (unsigned k = 0; k < 3; ++k) {
+    const Eigen::VectorXd u = random_vector(n, seed + k), v = random_vector(n, seed + 10 + k);
+    Eigen::VectorXd Bu(n), Bv(n);
+    apply(u.data(), Bu.data());
+    apply(v.data(), Bv.data());
+    const double a = v.dot(Bu), b = u.dot(Bv);
+    EXPECT_NEAR(a, b, 1e-12 * (std::abs(a) + std::abs(b)));
+    EXPECT_GT(u.dot(Bu), 0.0);
+  }
 }
 
 }  // namespace slosh::testing

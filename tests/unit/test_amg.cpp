@@ -84,16 +84,8 @@ TEST(Amg, PreconditionerIsSymmetricPositiveDefinite) {
   AmgPreconditioner amg;
   amg.setup(view_of(A));
   ASSERT_GE(amg.levels(), 3);
-  const Eigen::Index n = A.rows();
-  for (unsigned seed = 0; seed < 3; ++seed) {
-    const Eigen::VectorXd u = random_vector(n, 10 + seed), v = random_vector(n, 20 + seed);
-    Eigen::VectorXd Bu(n), Bv(n);
-    amg.apply(u.data(), Bu.data());
-    amg.apply(v.data(), Bv.data());
-    const double a = v.dot(Bu), b = u.dot(Bv);
-    EXPECT_NEAR(a, b, 1e-12 * (std::abs(a) + std::abs(b)));
-    EXPECT_GT(u.dot(Bu), 0.0);
-  }
+  slosh::testing::expect_symmetric_positive_definite(
+      [&](const double* r, double* z) { amg.apply(r, z); }, A.rows(), 10);
 }
 
 // the hierarchy of an older matrix still preconditions a newer one (a coarse operator that is

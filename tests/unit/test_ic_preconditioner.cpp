@@ -32,16 +32,8 @@ TEST(Mic, PreconditionerIsSymmetricPositiveDefinite) {
   const Eigen::SparseMatrix<double> A = lattice_laplacian(40);
   IcPreconditioner mic;
   mic.compute(view_of(A));
-  const Eigen::Index n = A.rows();
-  for (unsigned seed = 0; seed < 3; ++seed) {
-    const Eigen::VectorXd u = random_vector(n, 10 + seed), v = random_vector(n, 20 + seed);
-    Eigen::VectorXd Bu(n), Bv(n);
-    mic.apply(u.data(), Bu.data());
-    mic.apply(v.data(), Bv.data());
-    const double a = v.dot(Bu), b = u.dot(Bv);
-    EXPECT_NEAR(a, b, 1e-12 * (std::abs(a) + std::abs(b)));
-    EXPECT_GT(u.dot(Bu), 0.0);
-  }
+  slosh::testing::expect_symmetric_positive_definite(
+      [&](const double* r, double* z) { mic.apply(r, z); }, A.rows(), 10);
 }
 
 // omega = 1 without the pivot guard: M = L D L^T keeps A's row sums (M^-1 A 1 = 1)
@@ -207,15 +199,8 @@ TEST(Mic, CarriedFactorPreconditionsTheNextMatrixNearlyAsWell) {
   old_row[3] = old_row[n / 2] = -1;  // particles that were on the surface before
 
   const CarriedIc carried(old_factor, view_of(A1), old_row);
-  for (unsigned seed = 0; seed < 3; ++seed) {
-    const Eigen::VectorXd u = random_vector(n, 30 + seed), v = random_vector(n, 40 + seed);
-    Eigen::VectorXd Bu(n), Bv(n);
-    carried.apply(u.data(), Bu.data());
-    carried.apply(v.data(), Bv.data());
-    const double a = v.dot(Bu), b = u.dot(Bv);
-    EXPECT_NEAR(a, b, 1e-12 * (std::abs(a) + std::abs(b)));
-    EXPECT_GT(u.dot(Bu), 0.0);
-  }
+  slosh::testing::expect_symmetric_positive_definite(
+      [&](const double* r, double* z) { carried.apply(r, z); }, n, 30);
   const Eigen::VectorXd b = random_vector(n, 9);
   Eigen::VectorXd x_carried = Eigen::VectorXd::Zero(n), x_own = Eigen::VectorXd::Zero(n);
   const PcgResult with_carried = ic_pcg(view_of(A1), carried, b, x_carried, 1e-10, 1000);
