@@ -149,13 +149,14 @@ void explicit_forces(const Model& m, State& st, Workspace& ws) {
   if (les)
     smagorinsky_stress(ws.nl, ps.kind, ps.v, m.kc.n0, m.sc.smagorinsky_cs,
                        m.sc.filter_width_factor * m.sc.l0, ws.sps);
-  const double dt = st.dt, t = st.t;
+  const double dt = st.dt;
+  const BodyFrame body = m.motion.frame(st.t);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < count; ++i) {
     if (!m.movable[i]) continue;
     Eigen::Vector2d a = m.sc.viscosity * laplacian(ws.nl, ps.kind, ps.v, i, m.kc_lap.lambda,
                                                    m.kc_lap.n0, m.sc.wall_slip) +
-                        m.motion.acceleration(t, ps.x.col(i), ps.v.col(i));
+                        body.acceleration(ps.x.col(i), ps.v.col(i));
     if (les) a += sps_force(ws.nl, ps.kind, ws.sps, i, m.kc.n0);  // Eq. 27's F_sps
     ws.v_star.col(i) = ps.v.col(i) + dt * a;
   }
@@ -211,8 +212,9 @@ void pressure_stage(const Model& m, State& st, Workspace& ws, PressureSolver& so
   number_density(ws.nl, ps.n);
   const PpeSettings set = ppe_settings(m.sc, m.kc, m.kc_lap, st.dt);
   ws.body_accel.resize(2, ps.size());
+  const BodyFrame body = m.motion.frame(st.t);
   for (Eigen::Index i = 0; i < ps.size(); ++i)
-    ws.body_accel.col(i) = m.motion.acceleration(st.t, ps.x.col(i), ws.v_star.col(i));
+    ws.body_accel.col(i) = body.acceleration(ps.x.col(i), ws.v_star.col(i));
   assemble_ppe(ws.nl, ps, ws.v_star, set, ws.ppe, &ws.body_accel);
   try {
     solve_ppe(ws.ppe, solver, ps.p);

@@ -22,12 +22,21 @@ double TankMotion::theta_ddot(double t) const {
   return moving_ ? -amplitude_ * omega_ * omega_ * std::sin(omega_ * t) : 0;
 }
 
+BodyFrame TankMotion::frame(double t) const {
+  const double th = theta(t), w = theta_dot(t);
+  BodyFrame f;
+  f.gx = -gravity_ * std::sin(th);
+  f.gy = -gravity_ * std::cos(th);
+  f.w2 = w * w;
+  f.w_twice = 2 * w;
+  f.a = theta_ddot(t);
+  f.pivot = pivot_;
+  return f;
+}
+
 Eigen::Vector2d TankMotion::acceleration(double t, const Eigen::Vector2d& x,
                                          const Eigen::Vector2d& v) const {
-  const double th = theta(t), w = theta_dot(t), a = theta_ddot(t);
-  const Eigen::Vector2d r = x - pivot_;
-  return {-gravity_ * std::sin(th) + w * w * r.x() + 2 * w * v.y() + a * r.y(),
-          -gravity_ * std::cos(th) + w * w * r.y() - 2 * w * v.x() - a * r.x()};
+  return frame(t).acceleration(x, v);
 }
 
 }  // namespace slosh

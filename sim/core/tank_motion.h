@@ -11,6 +11,20 @@
 
 namespace slosh {
 
+// The body acceleration's coefficients at one time: what acceleration() evaluates per particle,
+// with the angle's sine and cosine taken once (a stage evaluates it for every particle).
+struct BodyFrame {
+  double gx = 0, gy = 0;              // gravity in the tank frame, -g sin(theta), -g cos(theta)
+  double w2 = 0, w_twice = 0, a = 0;  // thetadot^2, 2 thetadot, thetaddot
+  Eigen::Vector2d pivot{0, 0};
+  // as TankMotion::acceleration, to the bit
+  Eigen::Vector2d acceleration(const Eigen::Vector2d& x, const Eigen::Vector2d& v) const {
+    const Eigen::Vector2d r = x - pivot;
+    return {gx + w2 * r.x() + w_twice * v.y() + a * r.y(),
+            gy + w2 * r.y() - w_twice * v.x() - a * r.x()};
+  }
+};
+
 class TankMotion {
  public:
   TankMotion() = default;
@@ -22,6 +36,7 @@ class TankMotion {
   double theta_ddot(double t) const;  // rad/s^2
   // Body acceleration (m/s^2) at tank-frame position x with tank-frame velocity v.
   Eigen::Vector2d acceleration(double t, const Eigen::Vector2d& x, const Eigen::Vector2d& v) const;
+  BodyFrame frame(double t) const;
   const Eigen::Vector2d& pivot() const { return pivot_; }
 
  private:

@@ -160,8 +160,9 @@ int SolidCoupling::predict(double t, double dt, const TankMotion& motion, Partic
   {
     const auto x = solid_.x();
     const auto v = solid_.v();
+    const BodyFrame body = motion.frame(t);
     for (Eigen::Index k = 0; k < solid_.size(); ++k)
-      a_ext_.col(k) = motion.acceleration(t, x.col(k), v.col(k));
+      a_ext_.col(k) = body.acceleration(x.col(k), v.col(k));
   }
   pred_ = solid_;  // copy assignment reuses the allocations
   const int steps = pred_.advance(dt, a_ext_);
