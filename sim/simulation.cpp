@@ -130,10 +130,14 @@ void renumber_fluid(State& st, Workspace& ws, PressureSolver& solver) {
   ws.nl.build(ps.x);
 }
 
-void update_neighbours(State& st, Workspace& ws) {
+// lists (or with candidates_only, the candidates alone) exact at the particles' positions
+void update_neighbours(State& st, Workspace& ws, bool candidates_only = false) {
   StageClock clock(st.timings.neighbours);
   try {
-    ws.nl.update(st.particles.x);
+    if (candidates_only)
+      ws.nl.update_candidates(st.particles.x);
+    else
+      ws.nl.update(st.particles.x);
   } catch (const std::runtime_error& e) {
     fail(st, e.what());
   }
@@ -340,7 +344,7 @@ struct Simulation::Impl {
     explicit_forces(m, st, ws);
     predict_positions(m, st, ws);
     solid_predict(m, st, ws, solids);
-    update_neighbours(st, ws);
+    update_neighbours(st, ws, true);  // the collisions compute their distances from r*
     collisions(m, st, ws);
     update_neighbours(st, ws);
     ws.x_old = st.particles.x - st.dt * ws.v_star;

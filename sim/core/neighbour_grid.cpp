@@ -70,6 +70,7 @@ void NeighbourList::set_box(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi
   re_lap_ = std::max(re, re_lap);
   skin_ = std::max(0.0, skin);
   inv_cell_ = 1.0 / (re_lap_ + skin_);
+  lap2_bound_ = re_lap_ * re_lap_ * (1 + 1e-9);
   nx_ = static_cast<int>(std::ceil((hi.x() - lo.x()) * inv_cell_)) + 1;
   ny_ = static_cast<int>(std::ceil((hi.y() - lo.y()) * inv_cell_)) + 1;
   cell_start_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
@@ -114,7 +115,40 @@ void NeighbourList::bin(const Eigen::Matrix2Xd& x) {
   }
 }
 
-// the lists of one block's particles, each sorted by j
+std::size_t NeighbourList::finish_entries(Neighbour* entries, std::size_t n, std::uint32_t* inner,
+                                          std::size_t& inner_count) const {
+  set_weights(entries, entries + n, re_, re_lap_, avx_);
+  // r2 < lap2_bound_ lets through a few with r >= re_lap (w_lap = 0); r = 0 stays (j != i).
+  // Every place is written, the inner count moves on only for w > 0 (no branch to mispredict).
+  std::size_t kept = 0, u = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    const Neighbour& e = entries[a];
+    if (e.w_lap == 0 && e.r2 != 0 && !(std::sqrt(e.r2) < re_lap_)) continue;
+    if (kept != a) entries[kept] = e;
+    inner[u] = static_cast<std::uint32_t>(kept);
+    u += static_cast<std::size_t>(entries[kept].w > 0);
+    ++kept;
+  }
+  inner_count = u;
+  return kept;
+}
+
+void NeighbourList::index_block(int block) {
+  const int count_p = static_cast<int>(first_.size());
+  const int i0 = block * kBlock, i1 = std::min(count_p, i0 + kBlock);
+  const Block& b = blocks_[block];
+  for (int i = i0; i < i1; ++i) {
+    const int k = i - i0;
+    first_[i] = b.entries.data() + b.start[k];
+    last_[i] = b.entries.data() + b.start[k + 1];
+    inner_first_[i] = b.inner.data() + b.inner_start[k];
+    inner_last_[i] = b.inner.data() + b.inner_start[k + 1];
+    cand_first_[i] = b.candidates.data() + b.cand_start[k];
+    cand_last_[i] = b.candidates.data() + b.cand_start[k + 1];
+  }
+}
+
+// the candidates of one block's particles, each sorted by j, and their lists
 void NeighbourList::search_block(const Eigen::Matrix2Xd& x, int block, SearchScratch& scratch) {
   const int count_p = static_cast<int>(x.cols());
   const int i0 = block * kBlock, i1 = std::min(count_p, i0 + kBlock);
@@ -122,7 +156,7 @@ void NeighbourList::search_block(const Eigen::Matrix2Xd& x, int block, SearchScr
   Block& out = blocks_[block];
   std::vector<Candidate>& found = scratch.found;
   std::vector<std::uint64_t>& keys = scratch.keys;
-  std::size_t used = 0;
+  std::size_t used = 0, used_cand = 0, used_inner = 0;
   for (int i = i0; i < i1; ++i) {
     const double xi = x(0, i), yi = x(1, i);
     const int c = particle_cell_[i];
@@ -134,7 +168,7 @@ void NeighbourList::search_block(const Eigen::Matrix2Xd& x, int block, SearchScr
       candidates += cell_start_[oy * nx_ + ox1 + 1] - cell_start_[oy * nx_ + ox0];
     if (found.size() < candidates) found.resize(2 * candidates);
     // the three cells of a row are adjacent in cell order: one range per row; every candidate
-    // is written and the count moves on only for a neighbour (no branch to mispredict)
+    // is written and the count moves on only for one in reach (no branch to mispredict)
     std::size_t n = 0;
     for (int oy = oy0; oy <= oy1; ++oy) {
       const int k1 = cell_start_[oy * nx_ + ox1 + 1];
@@ -160,24 +194,85 @@ void NeighbourList::search_block(const Eigen::Matrix2Xd& x, int block, SearchScr
       for (; b > 0 && keys[b - 1] > key; --b) keys[b] = keys[b - 1];
       keys[b] = key;
     }
+    if (out.candidates.size() < used_cand + n) out.candidates.resize(2 * (used_cand + n));
     if (out.entries.size() < used + n) out.entries.resize(2 * (used + n));
+    if (out.inner.size() < used_inner + n) out.inner.resize(2 * (used_inner + n));
+    int* const cand = out.candidates.data() + used_cand;
     Neighbour* const first = out.entries.data() + used;
+    std::size_t live = 0;
     for (std::size_t a = 0; a < n; ++a) {
       const Candidate& f = found[keys[a] & 0xffffffffu];
-      Neighbour& nb = first[a];
+      cand[a] = f.j;
+      Neighbour& nb = first[live];
       nb.j = f.j;
       nb.dx = f.dx;
       nb.dy = f.dy;
       nb.r2 = f.r2;
+      live += static_cast<std::size_t>(f.r2 < lap2_bound_);
     }
-    set_weights(first, first + n, re_, re_lap_, avx_);
-    out.start[i - i0 + 1] = used += n;
+    std::size_t inner_n = 0;
+    out.cand_start[i - i0 + 1] = used_cand += n;
+    out.start[i - i0 + 1] = used +=
+        finish_entries(first, live, out.inner.data() + used_inner, inner_n);
+    out.inner_start[i - i0 + 1] = used_inner += inner_n;
   }
   out.used = used;
-  for (int i = i0; i < i1; ++i) {
-    first_[i] = out.entries.data() + out.start[i - i0];
-    last_[i] = out.entries.data() + out.start[i - i0 + 1];
+  index_block(block);
+}
+
+// the lists of one block's particles from their candidates at x, where moved_ says something
+// changed since the last build or refresh; the others are copied
+void NeighbourList::refresh_block(const Eigen::Matrix2Xd& x, int block) {
+  const int count_p = static_cast<int>(first_.size());
+  const int i0 = block * kBlock, i1 = std::min(count_p, i0 + kBlock);
+  Block& b = blocks_[block];
+  char changed[kBlock];
+  bool any = false;
+  for (int k = 0; k < i1 - i0; ++k) {
+    bool moved = moved_[i0 + k] != 0;
+    for (std::size_t a = b.cand_start[k]; a < b.cand_start[k + 1] && !moved; ++a)
+      moved = moved_[b.candidates[a]] != 0;
+    changed[k] = moved;
+    any = any || moved;
   }
+  if (!any) return;
+  const std::size_t most = b.cand_start[i1 - i0];  // no list is longer than its candidates
+  if (b.spare.size() < most) b.spare.resize(2 * most);
+  if (b.inner_spare.size() < most) b.inner_spare.resize(2 * most);
+  std::size_t used = 0, used_inner = 0, old_begin = 0, old_inner_begin = 0;
+  for (int k = 0; k < i1 - i0; ++k) {
+    const std::size_t old_end = b.start[k + 1], old_inner_end = b.inner_start[k + 1];
+    Neighbour* const first = b.spare.data() + used;
+    std::uint32_t* const inner = b.inner_spare.data() + used_inner;
+    std::size_t n = 0, inner_n = 0;
+    if (!changed[k]) {
+      n = old_end - old_begin;
+      inner_n = old_inner_end - old_inner_begin;
+      std::copy(b.entries.data() + old_begin, b.entries.data() + old_end, first);
+      std::copy(b.inner.data() + old_inner_begin, b.inner.data() + old_inner_end, inner);
+    } else {
+      const int i = i0 + k;
+      const double xi = x(0, i), yi = x(1, i);
+      for (std::size_t a = b.cand_start[k]; a < b.cand_start[k + 1]; ++a) {
+        const int j = b.candidates[a];
+        Neighbour& nb = first[n];
+        nb.j = j;
+        nb.dx = x(0, j) - xi;
+        nb.dy = x(1, j) - yi;
+        nb.r2 = nb.dx * nb.dx + nb.dy * nb.dy;
+        n += static_cast<std::size_t>(nb.r2 < lap2_bound_);
+      }
+      n = finish_entries(first, n, inner, inner_n);
+    }
+    b.start[k + 1] = used += n;
+    b.inner_start[k + 1] = used_inner += inner_n;
+    old_begin = old_end;
+    old_inner_begin = old_inner_end;
+  }
+  b.entries.swap(b.spare);
+  b.inner.swap(b.inner_spare);
+  b.used = used;
+  index_block(block);
 }
 
 void NeighbourList::build(const Eigen::Matrix2Xd& x) {
@@ -187,7 +282,15 @@ void NeighbourList::build(const Eigen::Matrix2Xd& x) {
   blocks_.resize(block_count);
   first_.resize(count_p);
   last_.resize(count_p);
-  for (auto& b : blocks_) b.start.assign(kBlock + 1, 0);
+  inner_first_.resize(count_p);
+  inner_last_.resize(count_p);
+  cand_first_.resize(count_p);
+  cand_last_.resize(count_p);
+  for (auto& b : blocks_) {
+    b.cand_start.assign(kBlock + 1, 0);
+    b.start.assign(kBlock + 1, 0);
+    b.inner_start.assign(kBlock + 1, 0);
+  }
 #pragma omp parallel
   {
     SearchScratch scratch;
@@ -199,18 +302,27 @@ void NeighbourList::build(const Eigen::Matrix2Xd& x) {
   ++builds_;
 }
 
-bool NeighbourList::update(const Eigen::Matrix2Xd& x) {
-  if (skin_ > 0 && x_built_.cols() == x.cols()) {
-    const int count_p = static_cast<int>(x.cols());
-    double moved2 = 0;
+bool NeighbourList::within_skin(const Eigen::Matrix2Xd& x) const {
+  if (!(skin_ > 0 && x_built_.cols() == x.cols())) return false;
+  const int count_p = static_cast<int>(x.cols());
+  double moved2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : moved2)
-    for (int i = 0; i < count_p; ++i)
-      moved2 = std::max(moved2, (x.col(i) - x_built_.col(i)).squaredNorm());
-    if (4 * moved2 < skin_ * skin_) {
-      refresh(x);
-      return false;
-    }
+  for (int i = 0; i < count_p; ++i)
+    moved2 = std::max(moved2, (x.col(i) - x_built_.col(i)).squaredNorm());
+  return 4 * moved2 < skin_ * skin_;
+}
+
+bool NeighbourList::update(const Eigen::Matrix2Xd& x) {
+  if (within_skin(x)) {
+    refresh(x);
+    return false;
   }
+  build(x);
+  return true;
+}
+
+bool NeighbourList::update_candidates(const Eigen::Matrix2Xd& x) {
+  if (within_skin(x)) return false;
   build(x);
   return true;
 }
@@ -223,31 +335,7 @@ void NeighbourList::refresh(const Eigen::Matrix2Xd& x) {
     moved_[i] = std::memcmp(x.col(i).data(), x_seen_.col(i).data(), 2 * sizeof(double)) != 0;
   const int block_count = static_cast<int>(blocks_.size());
 #pragma omp parallel for schedule(dynamic)
-  for (int b = 0; b < block_count; ++b) {
-    const int i1 = std::min(count_p, (b + 1) * kBlock);
-    Neighbour* nb = blocks_[b].entries.data();  // the block's lists lie in order of i
-    for (int i = b * kBlock; i < i1; ++i) {
-      const bool moved_i = moved_[i];
-      const double xi = x(0, i), yi = x(1, i);
-      Neighbour* const end = nb + count(i);
-      auto place = [&](Neighbour& e) {
-        e.dx = x(0, e.j) - xi;
-        e.dy = x(1, e.j) - yi;
-        e.r2 = e.dx * e.dx + e.dy * e.dy;
-      };
-      if (moved_i) {
-        for (Neighbour* e = nb; e != end; ++e) place(*e);
-        set_weights(nb, end, re_, re_lap_, avx_);
-      } else {
-        for (Neighbour* e = nb; e != end; ++e)
-          if (moved_[e->j]) {
-            place(*e);
-            set_weights(e, e + 1, re_, re_lap_, avx_);
-          }
-      }
-      nb = end;
-    }
-  }
+  for (int b = 0; b < block_count; ++b) refresh_block(x, b);
   for (int i = 0; i < count_p; ++i)
     if (moved_[i]) x_seen_.col(i) = x.col(i);
 }

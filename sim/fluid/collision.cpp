@@ -18,11 +18,13 @@ int collision_correction(const NeighbourList& nl, const std::vector<Kind>& kind,
   for (int i = 0; i < count; ++i) {
     if (!movable[i]) continue;
     Eigen::Vector2d dv(0, 0);
-    for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
-      const int j = nb->j;
+    for (const int* c = nl.candidates_begin(i); c != nl.candidates_end(i); ++c) {
+      const int j = *c;
+      const double dx = x(0, j) - x(0, i), dy = x(1, j) - x(1, i);
+      const double r2 = dx * dx + dy * dy;
       const bool wall = kind[j] == Kind::Wall || kind[j] == Kind::Dummy;
-      if (nb->r2 >= (wall ? wall_d2 : d2)) continue;
-      const Eigen::Vector2d e = Eigen::Vector2d(nb->dx, nb->dy) / std::sqrt(nb->r2);
+      if (r2 >= (wall ? wall_d2 : d2)) continue;
+      const Eigen::Vector2d e = Eigen::Vector2d(dx, dy) / std::sqrt(r2);
       const double approach = (v.col(i) - v.col(j)).dot(e);  // > 0: closing in
       if (approach <= 0) continue;
       // share of the relative velocity i gives up: m_j/(m_i+m_j), 1 against an immovable j

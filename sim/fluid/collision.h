@@ -27,8 +27,9 @@ struct CollisionSettings {
 };
 
 // movable[i]: the particle's velocity may change (fluid); kind picks the wall distance; mass[i]
-// per particle (kg per m depth, ignored for immovable ones). Returns the number of colliding pairs
-// seen.
+// per particle (kg per m depth, ignored for immovable ones). The pairs come from nl's candidates
+// (valid at x: after nl.update(x) or nl.update_candidates(x)), their distances from x; both
+// distances must not exceed the lists' radius re_lap. Returns the number of colliding pairs seen.
 int collision_correction(const NeighbourList& nl, const std::vector<Kind>& kind,
                          const std::vector<char>& movable, const Eigen::VectorXd& mass,
                          const CollisionSettings& set, Eigen::Matrix2Xd& x, Eigen::Matrix2Xd& v,

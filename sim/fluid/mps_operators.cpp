@@ -9,7 +9,7 @@ void number_density(const NeighbourList& nl, Eigen::VectorXd& n) {
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < count; ++i) {
     double sum = 0;
-    for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) sum += nb->w;
+    for (auto nb = nl.inner_begin(i), end = nl.inner_end(i); nb != end; ++nb) sum += nb->w;
     n[i] = sum;
   }
 }
@@ -28,8 +28,8 @@ Eigen::Vector2d laplacian(const NeighbourList& nl, const std::vector<Kind>& kind
 double divergence(const NeighbourList& nl, const std::vector<Kind>& kind, const Eigen::Matrix2Xd& v,
                   int i, double n0) {
   double sum = 0;
-  for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
-    if (kind[nb->j] == Kind::Dummy || nb->w == 0) continue;
+  for (auto nb = nl.inner_begin(i), end = nl.inner_end(i); nb != end; ++nb) {
+    if (kind[nb->j] == Kind::Dummy) continue;
     const Eigen::Vector2d dv = v.col(nb->j) - v.col(i);
     sum += (dv.x() * nb->dx + dv.y() * nb->dy) / nb->r2 * nb->w;
   }
@@ -39,12 +39,12 @@ double divergence(const NeighbourList& nl, const std::vector<Kind>& kind, const 
 Eigen::Vector2d pressure_gradient(const NeighbourList& nl, const std::vector<Kind>& kind,
                                   const Eigen::VectorXd& p, int i, double n0, bool corrected) {
   double p_min = p[i];
-  for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb)
-    if (kind[nb->j] != Kind::Dummy && nb->w > 0) p_min = std::min(p_min, p[nb->j]);
+  for (auto nb = nl.inner_begin(i), end = nl.inner_end(i); nb != end; ++nb)
+    if (kind[nb->j] != Kind::Dummy) p_min = std::min(p_min, p[nb->j]);
   Eigen::Vector2d sum(0, 0);
   double cxx = 0, cxy = 0, cyy = 0;  // corrective matrix C = sum w r r^T / r^2
-  for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
-    if (kind[nb->j] == Kind::Dummy || nb->w == 0) continue;
+  for (auto nb = nl.inner_begin(i), end = nl.inner_end(i); nb != end; ++nb) {
+    if (kind[nb->j] == Kind::Dummy) continue;
     const double s = (p[nb->j] - p_min) / nb->r2 * nb->w;
     sum.x() += s * nb->dx;
     sum.y() += s * nb->dy;

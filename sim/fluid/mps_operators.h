@@ -1,5 +1,6 @@
 // MPS particle interaction models (Yang et al. 2018, Eqs. 4-6; Koshizuka & Oka 1996).
-// Dummy particles count only in the number density; the other operators skip them.
+// Dummy particles count only in the number density; the other operators skip them. The sums of
+// w_ij run over the inner lists (NeighbourList::inner_begin: the terms with w_ij > 0).
 #pragma once
 
 #include <Eigen/Core>

@@ -17,8 +17,8 @@ void smagorinsky_stress(const NeighbourList& nl, const std::vector<Kind>& kind,
   for (int i = 0; i < count; ++i) {
     if (kind[i] == Kind::Dummy) continue;
     Eigen::Matrix2d grad = Eigen::Matrix2d::Zero();  // grad(r, c) = d v_r / d x_c
-    for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
-      if (kind[nb->j] == Kind::Dummy || nb->w == 0) continue;
+    for (auto nb = nl.inner_begin(i), end = nl.inner_end(i); nb != end; ++nb) {
+      if (kind[nb->j] == Kind::Dummy) continue;
       const Eigen::Vector2d dv = (v.col(nb->j) - v.col(i)) * (nb->w / nb->r2);
       grad.col(0) += dv * nb->dx;
       grad.col(1) += dv * nb->dy;
@@ -35,8 +35,8 @@ void smagorinsky_stress(const NeighbourList& nl, const std::vector<Kind>& kind,
 Eigen::Vector2d sps_force(const NeighbourList& nl, const std::vector<Kind>& kind, const SpsField& f,
                           int i, double n0) {
   Eigen::Vector2d sum(0, 0);
-  for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb) {
-    if (kind[nb->j] == Kind::Dummy || nb->w == 0) continue;
+  for (auto nb = nl.inner_begin(i), end = nl.inner_end(i); nb != end; ++nb) {
+    if (kind[nb->j] == Kind::Dummy) continue;
     const Eigen::Vector3d dt = (f.tau.col(nb->j) - f.tau.col(i)) * (nb->w / nb->r2);
     // divergence of the symmetric tensor: (d tau_xx/dx + d tau_xy/dy, d tau_xy/dx + d tau_yy/dy)
     sum.x() += dt[0] * nb->dx + dt[1] * nb->dy;

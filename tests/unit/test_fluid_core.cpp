@@ -8,6 +8,7 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <vector>
 
 #include "sim/core/kernel.h"
 #include "sim/core/neighbour_grid.h"
@@ -165,6 +166,13 @@ TEST(NeighbourList, EntriesAreBitwiseWhatThePositionsGive) {
         ASSERT_EQ(nb->w, kernel_weight(std::sqrt(r2), re)) << when;
         ASSERT_EQ(nb->w_lap, kernel_weight(std::sqrt(r2), re_lap)) << when;
       }
+      // the inner list: the same entries with w > 0, in the same order
+      std::vector<const Neighbour*> inner, expected;
+      for (auto nb = nl.inner_begin(i), end = nl.inner_end(i); nb != end; ++nb)
+        inner.push_back(&*nb);
+      for (const Neighbour* nb = nl.begin(i); nb != nl.end(i); ++nb)
+        if (nb->w > 0) expected.push_back(nb);
+      ASSERT_EQ(inner, expected) << when << ": inner list of " << i;
     }
     EXPECT_EQ(total, nl.total()) << when;
   };
@@ -176,6 +184,42 @@ TEST(NeighbourList, EntriesAreBitwiseWhatThePositionsGive) {
     EXPECT_FALSE(nl.update(x)) << "searched at round " << round;
     expect_exact(round == 0 ? "a third moved" : "two moved");
   }
+}
+
+// update_candidates keeps the candidates (not the lists) valid: every pair within re_lap among
+// them, sorted, searched again only once a particle moved half the skin.
+TEST(NeighbourList, CandidatesHoldEveryPairWithinTheRadiusUntilAParticleMovedHalfTheSkin) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-0.05, 0.05), step(-1, 1);
+  const int count = 400;
+  Eigen::Matrix2Xd x(2, count);
+  for (int i = 0; i < count; ++i) x.col(i) = Eigen::Vector2d(u(rng), u(rng));
+  const double re = 2.1 * kL0, re_lap = 3.1 * kL0, skin = 0.5 * kL0;
+  NeighbourList nl;
+  nl.set_box(Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.1, 0.1), re, re_lap, skin);
+  nl.build(x);
+  const Eigen::Matrix2Xd x_built = x;
+  auto expect_covered = [&](const char* when) {
+    for (int i = 0; i < count; ++i) {
+      const std::vector<int> cand(nl.candidates_begin(i), nl.candidates_end(i));
+      ASSERT_TRUE(std::is_sorted(cand.begin(), cand.end())) << when << ": " << i;
+      for (int j = 0; j < count; ++j) {
+        if (j == i || !((x.col(j) - x.col(i)).norm() < re_lap)) continue;
+        ASSERT_TRUE(std::binary_search(cand.begin(), cand.end(), j))
+            << when << ": pair " << i << ", " << j << " missing";
+      }
+    }
+  };
+  for (int i = 0; i < count; ++i)
+    x.col(i) =
+        x_built.col(i) + 0.45 * skin * Eigen::Vector2d(step(rng), step(rng)) / std::sqrt(2.0);
+  EXPECT_FALSE(nl.update_candidates(x));
+  expect_covered("within half the skin");
+  EXPECT_EQ(nl.builds(), 1);
+  x(1, 3) = x_built(1, 3) + 0.51 * skin;
+  EXPECT_TRUE(nl.update_candidates(x));
+  expect_covered("searched again");
+  EXPECT_EQ(nl.builds(), 2);
 }
 
 TEST(NeighbourList, ParticleOutsideTheBoxIsAnError) {
