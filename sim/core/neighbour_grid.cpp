@@ -16,47 +16,64 @@
 namespace slosh {
 namespace {
 
-void set_weights_scalar(Neighbour* nb, Neighbour* const end, double re, double re_lap) {
-  for (; nb != end; ++nb) {
-    const double r = std::sqrt(nb->r2);
-    nb->w = kernel_weight(r, re);
-    nb->w_lap = kernel_weight(r, re_lap);
+// Weighing entries in place: the kept entries and inner places so far.
+struct Weighed {
+  std::size_t kept = 0, inner = 0;
+};
+
+// Entries [a, n) of e (dx, dy, r2 set): w and w_lap by kernel_weight (kernel.h), each moved up to
+// e[done.kept] unless r >= re_lap, and its place written to inner[done.inner] where w > 0
+void weigh_scalar(Neighbour* e, std::size_t a, std::size_t n, double re, double re_lap,
+                  std::uint32_t* inner, Weighed& done) {
+  for (; a < n; ++a) {
+    const double r = std::sqrt(e[a].r2);
+    if (!(r < re_lap)) continue;
+    Neighbour& out = e[done.kept];
+    if (done.kept != a) out = e[a];
+    out.w = kernel_weight(r, re);
+    out.w_lap = kernel_weight(r, re_lap);
+    inner[done.inner] = static_cast<std::uint32_t>(done.kept);
+    done.inner += static_cast<std::size_t>(out.w > 0);  // the place is written anyway
+    ++done.kept;
   }
 }
 
 #ifdef SLOSH_X86_SIMD
 // four entries at a time (AVX; the x86-64 baseline has SSE2 only, so this one is chosen at run
 // time): packed square roots and divisions round as the scalar ones do, so the weights are
-// kernel_weight's to the bit
-__attribute__((target("avx"))) void set_weights_avx(Neighbour* nb, Neighbour* const end, double re,
-                                                    double re_lap) {
+// kernel_weight's to the bit. A group with an entry to drop, and all after one, go the scalar way
+// (rare: the entries come with r2 just above re_lap^2 at most).
+__attribute__((target("avx"))) void weigh_avx(Neighbour* e, std::size_t n, double re, double re_lap,
+                                              std::uint32_t* inner, Weighed& done) {
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
   const __m256d re_v = _mm256_set1_pd(re), re_lap_v = _mm256_set1_pd(re_lap);
   alignas(32) double w[4], w_lap[4];
-  for (; end - nb >= 4; nb += 4) {
-    const __m256d r = _mm256_sqrt_pd(_mm256_set_pd(nb[3].r2, nb[2].r2, nb[1].r2, nb[0].r2));
-    const __m256d positive = _mm256_cmp_pd(r, zero, _CMP_GT_OQ);
-    _mm256_store_pd(w, _mm256_and_pd(_mm256_and_pd(positive, _mm256_cmp_pd(r, re_v, _CMP_LT_OQ)),
-                                     _mm256_sub_pd(_mm256_div_pd(re_v, r), one)));
-    _mm256_store_pd(w_lap,
-                    _mm256_and_pd(_mm256_and_pd(positive, _mm256_cmp_pd(r, re_lap_v, _CMP_LT_OQ)),
-                                  _mm256_sub_pd(_mm256_div_pd(re_lap_v, r), one)));
-    for (int k = 0; k < 4; ++k) {
-      nb[k].w = w[k];
-      nb[k].w_lap = w_lap[k];
+  std::size_t a = 0;
+  for (; a + 4 <= n; a += 4) {
+    const __m256d r = _mm256_sqrt_pd(_mm256_set_pd(e[a + 3].r2, e[a + 2].r2, e[a + 1].r2, e[a].r2));
+    const __m256d within_lap = _mm256_cmp_pd(r, re_lap_v, _CMP_LT_OQ);
+    if (_mm256_movemask_pd(within_lap) != 0xf || done.kept != a) {
+      weigh_scalar(e, a, a + 4, re, re_lap, inner, done);
+      continue;
     }
+    const __m256d positive = _mm256_cmp_pd(r, zero, _CMP_GT_OQ);
+    const __m256d w_v = _mm256_and_pd(_mm256_and_pd(positive, _mm256_cmp_pd(r, re_v, _CMP_LT_OQ)),
+                                      _mm256_sub_pd(_mm256_div_pd(re_v, r), one));
+    _mm256_store_pd(w, w_v);
+    _mm256_store_pd(w_lap, _mm256_and_pd(_mm256_and_pd(positive, within_lap),
+                                         _mm256_sub_pd(_mm256_div_pd(re_lap_v, r), one)));
+    const int in = _mm256_movemask_pd(_mm256_cmp_pd(w_v, zero, _CMP_GT_OQ));
+    for (int k = 0; k < 4; ++k) {
+      e[a + k].w = w[k];
+      e[a + k].w_lap = w_lap[k];
+      inner[done.inner] = static_cast<std::uint32_t>(a + k);
+      done.inner += static_cast<std::size_t>((in >> k) & 1);
+    }
+    done.kept += 4;
   }
-  set_weights_scalar(nb, end, re, re_lap);
+  weigh_scalar(e, a, n, re, re_lap, inner, done);
 }
 #endif
-
-// w and w_lap of the entries [nb, end) from their r2 by kernel_weight (kernel.h)
-void set_weights(Neighbour* nb, Neighbour* const end, double re, double re_lap, bool avx) {
-#ifdef SLOSH_X86_SIMD
-  if (avx) return set_weights_avx(nb, end, re, re_lap);
-#endif
-  set_weights_scalar(nb, end, re, re_lap);
-}
 
 }  // namespace
 
@@ -117,20 +134,14 @@ void NeighbourList::bin(const Eigen::Matrix2Xd& x) {
 
 std::size_t NeighbourList::finish_entries(Neighbour* entries, std::size_t n, std::uint32_t* inner,
                                           std::size_t& inner_count) const {
-  set_weights(entries, entries + n, re_, re_lap_, avx_);
-  // r2 < lap2_bound_ lets through a few with r >= re_lap (w_lap = 0); r = 0 stays (j != i).
-  // Every place is written, the inner count moves on only for w > 0 (no branch to mispredict).
-  std::size_t kept = 0, u = 0;
-  for (std::size_t a = 0; a < n; ++a) {
-    const Neighbour& e = entries[a];
-    if (e.w_lap == 0 && e.r2 != 0 && !(std::sqrt(e.r2) < re_lap_)) continue;
-    if (kept != a) entries[kept] = e;
-    inner[u] = static_cast<std::uint32_t>(kept);
-    u += static_cast<std::size_t>(entries[kept].w > 0);
-    ++kept;
-  }
-  inner_count = u;
-  return kept;
+  // r2 < lap2_bound_ lets through a few with r >= re_lap, dropped here; r = 0 stays (j != i)
+  Weighed done;
+#ifdef SLOSH_X86_SIMD
+  if (avx_) weigh_avx(entries, n, re_, re_lap_, inner, done);
+#endif
+  if (!avx_) weigh_scalar(entries, 0, n, re_, re_lap_, inner, done);
+  inner_count = done.inner;
+  return done.kept;
 }
 
 void NeighbourList::index_block(int block) {
