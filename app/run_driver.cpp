@@ -194,6 +194,7 @@ struct RunRecord {
   double wall_s = 0;
   long steps = 0;
   double simulated_s = 0;
+  long neighbour_searches = 0;  // in this process (a resumed run counts from its resume)
   ParticleCounts counts;
   StageTimings stages;
   json solid_steps = json::array();  // per solid, SolidStepCounts (elastic_solid.h)
@@ -227,6 +228,7 @@ struct RunRecord {
                      {"correction", stages.correction}}},
                    {"pressure_iterations", stages.pressure_iterations},
                    {"solid_steps", solid_steps},
+                   {"neighbour_searches", neighbour_searches},
                    {"render_s", render_wall_s},
                    {"render_thread_s", render_thread.busy_s},
                    {"render_wait_s", render_thread.wait_s}};
@@ -369,6 +371,7 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
     rec.steps = sim->steps();
     rec.simulated_s = sim->time();
     rec.stages = sim->timings();
+    rec.neighbour_searches = sim->neighbour_builds();
     rec.solid_steps = json::array();
     for (int k = 0; k < sim->solid_count(); ++k) {
       const SolidStepCounts c = sim->solid_step_counts(k);
