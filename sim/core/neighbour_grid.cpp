@@ -86,7 +86,7 @@ void NeighbourList::set_box(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi
   re_ = re;
   re_lap_ = std::max(re, re_lap);
   skin_ = std::max(0.0, skin);
-  inv_cell_ = 1.0 / (re_lap_ + skin_);
+  inv_cell_ = kSpan / (re_lap_ + skin_);
   lap2_bound_ = re_lap_ * re_lap_ * (1 + 1e-9);
   nx_ = static_cast<int>(std::ceil((hi.x() - lo.x()) * inv_cell_)) + 1;
   ny_ = static_cast<int>(std::ceil((hi.y() - lo.y()) * inv_cell_)) + 1;
@@ -172,13 +172,13 @@ void NeighbourList::search_block(const Eigen::Matrix2Xd& x, int block, SearchScr
     const double xi = x(0, i), yi = x(1, i);
     const int c = particle_cell_[i];
     const int cx = c % nx_, cy = c / nx_;
-    const int ox0 = std::max(cx - 1, 0), ox1 = std::min(cx + 1, nx_ - 1);
-    const int oy0 = std::max(cy - 1, 0), oy1 = std::min(cy + 1, ny_ - 1);
+    const int ox0 = std::max(cx - kSpan, 0), ox1 = std::min(cx + kSpan, nx_ - 1);
+    const int oy0 = std::max(cy - kSpan, 0), oy1 = std::min(cy + kSpan, ny_ - 1);
     std::size_t candidates = 0;
     for (int oy = oy0; oy <= oy1; ++oy)
       candidates += cell_start_[oy * nx_ + ox1 + 1] - cell_start_[oy * nx_ + ox0];
     if (found.size() < candidates) found.resize(2 * candidates);
-    // the three cells of a row are adjacent in cell order: one range per row; every candidate
+    // the cells of a row are adjacent in cell order: one range per row; every candidate
     // is written and the count moves on only for one in reach (no branch to mispredict)
     std::size_t n = 0;
     for (int oy = oy0; oy <= oy1; ++oy) {

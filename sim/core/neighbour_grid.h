@@ -56,7 +56,8 @@ class NeighbourList {
   NeighbourList(NeighbourList&&) = default;
   NeighbourList& operator=(NeighbourList&&) = default;
 
-  // Box [lo, hi] must contain every particle; cells are re_lap + skin wide (re <= re_lap, skin
+  // Box [lo, hi] must contain every particle; cells are (re_lap + skin) / 2 wide (re <= re_lap,
+  // skin
   // >= 0, all in m). Throws std::runtime_error naming the particle when one lies outside.
   void set_box(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double re, double re_lap,
                double skin = 0);
@@ -92,6 +93,9 @@ class NeighbourList {
 
  private:
   static constexpr int kBlock = 64;  // particles per block of lists
+  // cells are (re_lap + skin) / kSpan wide: a search scans the 2 kSpan + 1 cells each way around
+  // a particle's own (with 2, 6.25 (re_lap + skin)^2 instead of 9 with cells of the full width)
+  static constexpr int kSpan = 2;
   struct Candidate {
     int j;
     double dx, dy, r2;
