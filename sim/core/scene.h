@@ -45,7 +45,7 @@ struct SceneDesc {
   double l0 = 0.004;                 // m, fluid particle spacing
   double re_factor = 2.1;            // re = re_factor * l0 (number density, gradient)
   double re_laplacian_factor = 3.1;  // Laplacian radius / l0 (Koshizuka's standard MPS)
-  double neighbour_skin = 0.1;       // Verlet skin of the neighbour lists / l0 (speed only)
+  double neighbour_skin = 0.8;       // Verlet skin of the neighbour lists / l0 (speed only)
   int renumber_interval = 100;       // steps between renumberings of the fluid (0: never)
   double beta = 0.97;                // free-surface threshold on n*/n0
 
