@@ -1,11 +1,12 @@
 // VALIDATION.md 3, the free-decay period of mode 1, as the physics and validation tests measure
 // it. At l0 = 4 mm the wave (a <= 2.3 mm) is under one spacing: the lattice starts it as the top
 // row left out over the right third or so of the width (a step: mode 1 near a, mode 2 about half
-// of it), and the period of a single run moves by up to 2 % with the pressure solver's round-off,
-// so the measure is the mean over three amplitudes (a / h = 0.014, 0.017, 0.020 as asked; the step
-// moves with them), each run fitted with a damped sine (every sample counts, unlike a few
-// crossings). The fit starts one period T1 in: over the first period the sway of the lattice's
-// step start runs 2 to 7 % fast (VALIDATION.md, free decay), and the fit of a whole record is
+// of it). The measure is the mean over three amplitudes (a / h = 0.014, 0.017, 0.020 as asked; the
+// step moves with them), each run fitted with a damped sine (every sample counts, unlike a few
+// crossings). The three start from nearly the same lattice and particle noise and move together,
+// so the mean of three still moves with round-off alone (standard deviation about 0.85 % for the
+// shipped scene, VALIDATION.md, free decay). The fit starts one period T1 in: over the first
+// period the sway of the lattice's step start runs 2 to 7 % fast, and the fit of a whole record is
 // pulled by it.
 #pragma once
 

@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "app/scene_study.h"
 #include "tests/free_decay.h"
@@ -20,8 +22,9 @@ namespace slosh {
 namespace {
 
 // VALIDATION.md 3 with the default source (Eq. 8 relaxed), period of linear theory within 2 %
-// (tests/free_decay.h). Here, not in the default suite: at l0 = 4 mm single runs move by about 2 %
-// with round-off, and the mean of three read -2.35 % on today's code (VALIDATION.md, free decay).
+// (tests/free_decay.h). Here, not in the default suite: at l0 = 4 mm the mean of three moves with
+// round-off alone (for the shipped scene by 0.85 %, standard deviation, about -1.6 %), so it lands
+// on either side of 2 % (VALIDATION.md, free decay).
 TEST(FreeDecay, PeriodWithinTwoPercentOfLinearTheory) {
   const FreeDecayResult r = free_decay_period(oil_tank());
   ASSERT_TRUE(r.oscillated) << "no oscillation";
@@ -33,16 +36,38 @@ TEST(FreeDecay, PeriodWithinTwoPercentOfLinearTheory) {
       100 * r.error(), r.period, r.runs.c_str());
 }
 
-// VALIDATION.md 3: the free-decay period of scenes/free_decay.json within 2 % of linear theory
+// --set overrides of scenes/free_decay.json from SLOSH_FREE_DECAY_SET ("KEY=VALUE;KEY=VALUE"),
+// for the studies of VALIDATION.md 'Free decay' (a round-off variant, one lead's setting)
+std::vector<std::string> free_decay_overrides() {
+  std::vector<std::string> sets;
+  const char* text = std::getenv("SLOSH_FREE_DECAY_SET");
+  std::string item;
+  for (const char* c = text ? text : "";; ++c) {
+    if (*c == ';' || *c == 0) {
+      if (!item.empty()) sets.push_back(item);
+      item.clear();
+      if (*c == 0) break;
+    } else {
+      item += *c;
+    }
+  }
+  return sets;
+}
+
+// VALIDATION.md 3: the free-decay period of scenes/free_decay.json within 2 % of linear theory;
+// the case is reported only for the scene as shipped (no SLOSH_FREE_DECAY_SET)
 TEST(FluidValidation, FreeDecayOfTheShippedSceneWithinTwoPercent) {
+  const std::vector<std::string> sets = free_decay_overrides();
+  for (const std::string& set : sets) std::printf("--set %s\n", set.c_str());
   const FreeDecayResult r = free_decay_period(
-      app::load_scene(std::string(SLOSH_SOURCE_DIR) + "/scenes/free_decay.json").desc);
+      app::load_scene(std::string(SLOSH_SOURCE_DIR) + "/scenes/free_decay.json", sets).desc);
   ASSERT_TRUE(r.oscillated) << "no oscillation";
   EXPECT_NEAR(r.error(), 0.0, 0.02);
-  report_case(3, std::abs(r.error()) < 0.02,
-              "scenes/free_decay.json: period %+.2f %% (%.4f s, fitted from T1 on; the mean of "
-              "a / h = 0.014, 0.017, 0.020: %s %%)",
-              100 * r.error(), r.period, r.runs.c_str());
+  if (sets.empty())
+    report_case(3, std::abs(r.error()) < 0.02,
+                "scenes/free_decay.json: period %+.2f %% (%.4f s, fitted from T1 on; the mean of "
+                "a / h = 0.014, 0.017, 0.020: %s %%)",
+                100 * r.error(), r.period, r.runs.c_str());
 }
 
 // VALIDATION.md 2: surge front z/L against t* = t sqrt(2 g / L), within 6 % of the instantaneous-
