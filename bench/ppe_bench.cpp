@@ -35,19 +35,6 @@ struct Row {
   double rel_diff;
 };
 
-// the same particles in a random order (fixed seed)
-ParticleState shuffle(const ParticleState& s) {
-  std::vector<int> order(static_cast<std::size_t>(s.size()));
-  std::iota(order.begin(), order.end(), 0);
-  std::shuffle(order.begin(), order.end(), std::mt19937(12345));
-  std::vector<int> new_of_old(order.size());  // out's k-th particle is s's order[k]-th
-  for (std::size_t k = 0; k < order.size(); ++k)
-    new_of_old[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
-  ParticleState out;
-  permute_particles(s, new_of_old, out);
-  return out;
-}
-
 Row measure(double l0, bool shuffled, int repeat) {
   SceneDesc sc;
   sc.l0 = l0;
@@ -56,7 +43,7 @@ Row measure(double l0, bool shuffled, int repeat) {
   ParticleState s = build_particles(sc, layout);
   for (Eigen::Index i = 0; i < s.size(); ++i)  // a small compression, as after a gravity step
     if (s.kind[i] == Kind::Fluid) s.x(1, i) *= 0.999;
-  if (shuffled) s = shuffle(s);
+  if (shuffled) s = shuffled_particles(s, 12345);
   const KernelConstants k = reference_constants(l0, 2.1 * l0),
                         kl = reference_constants(l0, 3.1 * l0);
   NeighbourList nl;

@@ -2,7 +2,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
+#include <numeric>
+#include <random>
 #include <vector>
 
 namespace slosh {
@@ -50,6 +53,20 @@ inline void permute_particles(const ParticleState& from, const std::vector<int>&
     into.stress[k] = from.stress[i];
     into.broken[k] = from.broken[i];
   }
+}
+
+// The same particles in a random order (std::shuffle with the seed): the order sloshing leaves
+// after a few seconds, for the tests and benches of the orderings.
+inline ParticleState shuffled_particles(const ParticleState& s, unsigned seed) {
+  std::vector<int> order(static_cast<std::size_t>(s.size()));
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(seed));
+  std::vector<int> new_of_old(order.size());  // out's k-th particle is s's order[k]-th
+  for (std::size_t k = 0; k < order.size(); ++k)
+    new_of_old[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
+  ParticleState out;
+  permute_particles(s, new_of_old, out);
+  return out;
 }
 
 }  // namespace slosh

@@ -16,10 +16,13 @@ constexpr int kDotChunk = 1024;
 template <class Chunk>
 double chunked_sum(int n, Chunk chunk) {
   const int chunks = (n + kDotChunk - 1) / kDotChunk;
-  std::vector<double> part(static_cast<std::size_t>(chunks), 0.0);
+  // the calling thread's buffer, kept (three sums a CG iteration): the workers write through out,
+  // since each thread has a buffer of its own
+  thread_local std::vector<double> part;
+  part.assign(static_cast<std::size_t>(chunks), 0.0);
+  double* const out = part.data();
 #pragma omp parallel for schedule(static) if (n >= kParallelRows)
-  for (int c = 0; c < chunks; ++c)
-    part[static_cast<std::size_t>(c)] = chunk(c * kDotChunk, std::min(n, (c + 1) * kDotChunk));
+  for (int c = 0; c < chunks; ++c) out[c] = chunk(c * kDotChunk, std::min(n, (c + 1) * kDotChunk));
   double s = 0;
   for (double v : part) s += v;
   return s;

@@ -381,20 +381,6 @@ TEST(PressurePoisson, CholmodAndCgGiveTheSamePressure) {
   EXPECT_GT(cg->last_iterations(), 1);
 }
 
-// the particles in a random order: what sloshing does to the lattice's order over a few seconds
-ParticleState shuffled(const ParticleState& s, unsigned seed) {
-  std::vector<int> order(static_cast<std::size_t>(s.size()));
-  std::iota(order.begin(), order.end(), 0);
-  std::mt19937 rng(seed);
-  std::shuffle(order.begin(), order.end(), rng);
-  std::vector<int> new_of_old(order.size());  // out's k-th particle is s's order[k]-th
-  for (std::size_t k = 0; k < order.size(); ++k)
-    new_of_old[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
-  ParticleState out;
-  permute_particles(s, new_of_old, out);
-  return out;
-}
-
 // The unknowns in cell order are the particle order's system permuted, entry for entry, with the
 // rows column of cells by column; on shuffled particles MIC(0)-CG then needs no more iterations
 // than on the lattice's own order, and clearly fewer (by a third at least) than on the shuffled
@@ -410,7 +396,7 @@ TEST(PressurePoisson, CellOrderPermutesTheSystemAndKeepsTheSolveShort) {
     lattice_set.order_cell = 0;
     assemble_ppe(lattice_nl, s, s.v, lattice_set, lattice);
   }
-  ParticleState mixed = shuffled(s, 7);
+  ParticleState mixed = shuffled_particles(s, 7);
   NeighbourList nl;
   PpeSettings set = small_tank_ppe(sc, mixed, nl);
   ASSERT_EQ(set.order_cell, sc.l0);
