@@ -134,12 +134,15 @@ double released_column_pressure(double x, double y, double L, double H, double r
 
 // The PPE with a free face: in the first steps of the dam break, before the column has moved
 // (g t^2 / 2 < 0.1 mm), the pressure of the lower, inner part of the column is the t = 0+ one.
-// Eq. 34 (its divergence term projects the velocity at once); measured at L/40: worst
-// 7.4, 4.3, 4.2, 4.4 % in the first four 1 ms steps. Eq. 8 (the density source alone, relaxation
-// 0.2) starts from p = 0 and rings about it instead: worst 100, 52, 9, 45, 58 % in the first five.
+// Eq. 34 with its whole divergence term (it projects the velocity at once); measured at L/40:
+// worst 7.5, 4.8, 4.0, 5.6 % in the first four 1 ms steps. The scene's half term gives half the
+// pressure in the first step (worst 50, 12, 7.5, 11 %); Eq. 8 (the density source alone,
+// relaxation 0.2) starts from p = 0 and rings about it: worst 100, 52, 9, 45, 58 % in the first
+// five.
 TEST(FluidPhysics, ReleasedColumnStartsWithTheLaplacePressure) {
-  const auto scene = app::load_scene(std::string(SLOSH_SOURCE_DIR) + "/scenes/dam_break.json",
-                                     {"resolution.l0=0.00365", "pressure.source=mixed"});
+  const auto scene = app::load_scene(
+      std::string(SLOSH_SOURCE_DIR) + "/scenes/dam_break.json",
+      {"resolution.l0=0.00365", "pressure.source=mixed", "pressure.divergence_weight=1"});
   Simulation sim(scene.desc);
   const auto& column = scene.desc.fluid_blocks.at(0);  // its left wall at min.x, floor at min.y
   const double L = column.max.x() - column.min.x(), H = column.max.y() - column.min.y();
