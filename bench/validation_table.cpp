@@ -54,6 +54,9 @@ struct Options {
   std::vector<std::string> sets;  // --set overrides for every run (after each run's own)
   std::string series;       // a directory for each run's per-step tip_dx, wave_right, p_right (CSV)
   std::string checkpoints;  // a directory for each run's checkpoint (resumed when found)
+  bool reuse_series = false;  // a run whose series file is complete is read back, not rerun
+  std::string convergence_plot =
+      std::string(SLOSH_SOURCE_DIR) + "/media/convergence_spacing.png";  // convergence
   std::string command;
 };
 
@@ -77,7 +80,8 @@ std::string run_file(const std::string& dir, const std::string& label, const std
 
 // the samples behind a table row, so other measures can be taken later without rerunning;
 // rewritten at each progress report, so a run that is stopped keeps its samples up to there
-void write_series(const std::string& dir, const std::string& label, const StudyRun& r) {
+void write_series(const std::string& dir, const std::string& label, const StudyRun& r,
+                  bool finished) {
   const std::string path = run_file(dir, label, ".csv");
   std::ofstream f(path);
   f << "# " << label << "\nt,tip_dx,wave_right,p_right\n";
@@ -87,7 +91,47 @@ void write_series(const std::string& dir, const std::string& label, const StudyR
     if (k < r.tip_dx.y.size()) f << r.tip_dx.y[k];  // empty without a solid
     f << "," << r.wave_right.y[k] << "," << r.p_right.y[k] << "\n";
   }
+  // a finished run says so: --reuse-series reads back only such files
+  if (finished)
+    f << "# done: steps " << r.steps << ", wall " << r.wall_s << " s, simulated " << r.simulated_s
+      << " s" << (r.failure.empty() ? "" : ", failed: " + r.failure) << "\n";
   if (!f) std::cerr << "\nslosh_validation_table: could not write " << path << "\n";
+}
+
+// A finished run's series file (write_series) back as the run; false when there is none or the
+// run had not finished. The scene gives what the file does not keep (the roll's frequency).
+bool read_series(const std::string& dir, const std::string& label, const std::string& file,
+                 const std::vector<std::string>& sets, StudyRun& r) {
+  std::ifstream f(run_file(dir, label, ".csv"));
+  std::string line;
+  if (!f || !std::getline(f, line) || line != "# " + label) return false;
+  StudyRun out;
+  bool done = false;
+  while (std::getline(f, line)) {
+    if (line.rfind("# done: ", 0) == 0) {
+      char failed[512] = "";
+      done = std::sscanf(line.c_str(),
+                         "# done: steps %ld, wall %lf s, simulated %lf s, failed: %511[^\n]",
+                         &out.steps, &out.wall_s, &out.simulated_s, failed) >= 3;
+      out.failure = failed;
+      continue;
+    }
+    double t, tip, wave, p;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &t, &tip, &wave, &p) == 4) {
+      out.tip_dx.add(t, tip);
+      out.wave_right.add(t, wave);
+      out.p_right.add(t, p);
+    } else if (std::sscanf(line.c_str(), "%lf,,%lf,%lf", &t, &wave, &p) == 3) {
+      out.wave_right.add(t, wave);
+      out.p_right.add(t, p);
+    }
+  }
+  if (!done) return false;
+  const slosh::SceneDesc desc = slosh::app::load_scene(scene(file), sets).desc;
+  if (desc.roll_period > 0) out.excitation_hz = 1 / desc.roll_period;
+  out.label = label;
+  r = std::move(out);
+  return true;
 }
 
 StudyRun run(const std::string& file, std::vector<std::string> sets, const Options& o) {
@@ -96,6 +140,13 @@ StudyRun run(const std::string& file, std::vector<std::string> sets, const Optio
   std::string label = "scenes/" + file;
   for (const auto& set : sets) label += " --set " + set;
   // one insertion per line: with --jobs > 1 the runs report from their own threads
+  if (o.reuse_series && !o.series.empty()) {
+    StudyRun done;
+    if (read_series(o.series, label, file, sets, done)) {
+      std::cerr << "read back " + label + " from " + run_file(o.series, label, ".csv") + "\n";
+      return done;
+    }
+  }
   std::cerr << "running " + label + "\n";
   const std::string ck = o.checkpoints.empty() ? "" : run_file(o.checkpoints, label, ".ckpt");
   if (!ck.empty() && std::filesystem::exists(ck))
@@ -103,7 +154,7 @@ StudyRun run(const std::string& file, std::vector<std::string> sets, const Optio
   StudyRun r = run_study(
       scene(file), sets,
       [&](const StudyRun& so_far, double t_end) {
-        if (!o.series.empty()) write_series(o.series, label, so_far);
+        if (!o.series.empty()) write_series(o.series, label, so_far, false);
         std::cerr << "  " + label + ": t = " + fmt("%.2f", so_far.simulated_s) + " of " +
                          fmt("%g", t_end) + " s after " + fmt("%.0f", so_far.wall_s / 60) +
                          " min\n";
@@ -112,7 +163,7 @@ StudyRun run(const std::string& file, std::vector<std::string> sets, const Optio
   if (r.resumed_from_s >= 0)
     std::cerr << "  " + label + ": resumed at t = " + fmt("%.4f", r.resumed_from_s) + " s\n";
   r.label = label;
-  if (!o.series.empty()) write_series(o.series, label, r);
+  if (!o.series.empty()) write_series(o.series, label, r, true);
   std::cerr << "done " + label + ": " + std::to_string(r.steps) + " steps, " +
                    fmt("%.0f", r.wall_s) + " s" +
                    (r.failure.empty() ? "" : "; FAILED: " + r.failure) + "\n";
@@ -312,18 +363,23 @@ std::vector<StudyRun> run_concurrently(
 // VALIDATION.md 10 in space: the roll's harmonic and the means of tip_dx and wave_right per
 // spacing, the change between the two finest and, from the three finest, the observed order and
 // the extrapolated value (richardson)
+// VALIDATION.md 10's measures of the spacing study
+struct SpacingMeasure {
+  const char* name;
+  const char* short_name;  // the plot's legend
+  double StudyMeasures::*value;
+  bool amplitude;  // a relative change means something (the means sit near zero)
+};
+const SpacingMeasure kSpacingMeasures[] = {
+    {"tip at the roll's frequency", "tip_dx harmonic", &StudyMeasures::tip_forced_amplitude, true},
+    {"tip mean", "tip_dx mean", &StudyMeasures::tip_mean, false},
+    {"wave_right at the roll's frequency", "wave_right harmonic",
+     &StudyMeasures::wave_forced_amplitude, true},
+    {"wave_right mean", "wave_right mean", &StudyMeasures::wave_right_mean, false}};
+
 std::string spacing_table(const std::vector<double>& l0s, const std::vector<std::size_t>& rows,
                           const std::vector<StudyMeasures>& ms, const std::vector<StudyRun>& runs) {
-  struct Measure {
-    const char* name;
-    double StudyMeasures::*value;
-    bool amplitude;  // a relative change means something (the means sit near zero)
-  };
-  const Measure measures[] = {
-      {"tip at the roll's frequency", &StudyMeasures::tip_forced_amplitude, true},
-      {"tip mean", &StudyMeasures::tip_mean, false},
-      {"wave_right at the roll's frequency", &StudyMeasures::wave_forced_amplitude, true},
-      {"wave_right mean", &StudyMeasures::wave_right_mean, false}};
+  const auto& measures = kSpacingMeasures;
   std::ostringstream s;
   s << "\nSpacing (VALIDATION.md 10): the roll's harmonic and the means, in mm.\n\n| l0 (mm) |";
   for (const auto& m : measures) s << " " << m.name << " |";
@@ -363,6 +419,49 @@ std::string spacing_table(const std::vector<double>& l0s, const std::vector<std:
   }
   return s.str();
 }
+
+#ifdef SLOSH_WITH_RENDER
+// The spacing table's measures against l0 and, where three spacings converge, the fitted
+// f0 + C l0^p down to l0 = 0; returns the Markdown image line
+std::string spacing_plot(const std::string& path, const std::string& heading,
+                         const std::vector<double>& l0s, const std::vector<std::size_t>& rows,
+                         const std::vector<StudyMeasures>& ms,
+                         const std::filesystem::path& doc_dir) {
+  std::vector<slosh::render::PlotLine> lines;
+  const std::size_t n = rows.size();
+  for (const auto& m : kSpacingMeasures) {
+    slosh::render::PlotLine line{m.short_name, {}, {}};
+    for (std::size_t k = 0; k < n; ++k) {
+      line.x.push_back(1e3 * l0s[k]);
+      line.y.push_back(1e3 * (ms[rows[k]].*m.value));
+    }
+    lines.push_back(std::move(line));
+  }
+  if (n >= 3) {
+    const double h[3] = {l0s[n - 3], l0s[n - 2], l0s[n - 1]};
+    for (const auto& m : kSpacingMeasures) {
+      const double f[3] = {ms[rows[n - 3]].*m.value, ms[rows[n - 2]].*m.value,
+                           ms[rows[n - 1]].*m.value};
+      const auto e = slosh::app::richardson(h, f);
+      if (!e.converging) continue;
+      const double c = (f[2] - e.limit) / std::pow(h[2], e.order);
+      slosh::render::PlotLine fit{std::string(m.short_name) + " fit", {}, {}};
+      for (int j = 0; j <= 40; ++j) {
+        const double l0 = h[0] * j / 40;
+        fit.x.push_back(1e3 * l0);
+        fit.y.push_back(1e3 * (e.limit + c * std::pow(l0, e.order)));
+      }
+      lines.push_back(std::move(fit));
+    }
+  }
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  slosh::render::write_line_plot(path, heading, "harmonic at the roll's frequency, and mean", "mm",
+                                 "l0 (mm)", lines, 1000, 500);
+  return "\n![The roll's harmonic and the means of tip_dx and wave_right against l0, with the "
+         "fits from the three finest](" +
+         std::filesystem::relative(path, doc_dir).string() + ")\n";
+}
+#endif
 
 void convergence_study(const Options& o) {
   const std::string heading =
@@ -448,6 +547,14 @@ void convergence_study(const Options& o) {
   changes("Tip amplitude at the forcing", &StudyMeasures::tip_forced_amplitude);
   changes("Tip amplitude per roll period", &StudyMeasures::tip_period_amplitude);
   if (l0_rows.size() >= 2) s << spacing_table(o.l0s, l0_rows, ms, runs_done);
+#ifdef SLOSH_WITH_RENDER
+  if (l0_rows.size() >= 2 && !o.convergence_plot.empty()) {
+    s << spacing_plot(o.convergence_plot,
+                      "Spacing (VALIDATION.md 10): baffle_les over " + fmt("%g", o.start) + "-" +
+                          fmt("%g", o.end) + " s; fits f = f0 + C l0^p from the three finest",
+                      o.l0s, l0_rows, ms, std::filesystem::path(o.out).parent_path());
+  }
+#endif
   s << "\nTip period against the roll's: ";
   for (std::size_t k = 0; k < runs.size(); ++k)
     s << names[k] << " "
@@ -511,7 +618,7 @@ void dambreak_study(const Options& o, const std::vector<double>& l0s) {
   const std::vector<std::pair<std::string, std::string>> options{
       {"pressure.gradient_correction=false", "plain MPS gradient (Eq. 5)"},
       {"pressure.surface_offset=0", "p = 0 on surface particles"},
-      {"pressure.source=mixed", "Eq. 34 source"},
+      {"pressure.source=density", "Eq. 8 source relaxed by 0.2"},
       {"fluid.viscosity=1e-4", "viscosity 100 x water's"},
       {"time.fixed_dt=1e-4", "fixed step 1e-4 s"},
       {"collision.distance=0.8", "collisions from 0.8 l0"},
@@ -676,6 +783,12 @@ int main(int argc, char** argv) {
       "--series", o.series,
       "write each run's per-step tip_dx, wave_right, p_right to DIR/RUN.csv (also at each "
       "progress line, so a stopped run keeps its samples)");
+  app.add_flag("--reuse-series", o.reuse_series,
+               "read a run back from its --series file when that run finished (its '# done' "
+               "line) instead of running it again");
+  app.add_option("--convergence-plot", o.convergence_plot,
+                 "convergence: the spacing plot (PNG; linked from the section; empty: none)")
+      ->capture_default_str();
   app.add_option("--checkpoint", o.checkpoints,
                  "save each run's state to DIR/RUN.ckpt at every progress line (5 min); a run "
                  "that finds its file resumes from it (bitwise; wall times then add both parts), "
