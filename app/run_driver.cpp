@@ -199,6 +199,7 @@ struct RunRecord {
   StageTimings stages;
   json solid_steps = json::array();  // per solid, SolidStepCounts (elastic_solid.h)
   double n0 = 0, lambda = 0;
+  std::string pressure_solver;  // the one the run uses (the scene's "auto" resolved)
   long snapshots = 0, probe_rows = 0;
   long wall_crossings = 0;  // fluid particles put back inside the walls: should stay 0
   std::vector<std::string> warnings;
@@ -243,6 +244,7 @@ struct RunRecord {
     j["wall_crossings"] = wall_crossings;
     j["warnings"] = warnings;
     j["n0"] = n0;
+    j["pressure_solver"] = pressure_solver;
     j["lambda"] = lambda;
     j["threads"] = threads;
     j["outputs"] = {{"probes", "probes.csv"},
@@ -351,6 +353,7 @@ int run_scene(const LoadedScene& scene, const RunOptions& options, std::ostream&
   rec.preview = options.preview.is_null() ? json(nullptr) : options.preview;
   rec.counts = sim->counts();
   rec.n0 = sim->n0();
+  rec.pressure_solver = pressure_solver_name(sim->pressure_solver());
   rec.lambda = sim->lambda();
   rec.render = options.frames ? "pending" : "skipped";
   FrameSink* const frames = options.frames.get();

@@ -21,8 +21,6 @@ SceneError::SceneError(std::string file, std::string key, const std::string& mes
       file_(std::move(file)),
       key_(std::move(key)) {}
 
-namespace {
-
 const char* pressure_solver_name(PressureSolverKind kind) {
   switch (kind) {
     case PressureSolverKind::Amg:
@@ -33,9 +31,13 @@ const char* pressure_solver_name(PressureSolverKind kind) {
       return "mic";
     case PressureSolverKind::Cholmod:
       return "cholmod";
+    case PressureSolverKind::Auto:
+      return "auto";
   }
   return "cholmod";
 }
+
+namespace {
 
 std::string fmt_number(double v) {
   char buf[32];
@@ -321,11 +323,13 @@ std::vector<KeySpec> make_schema() {
       "surface particles take p = rho f.n times it (0: p = 0 on them, Eq. 11 as printed)")
       .lo = ge(0);
   add("pressure.solver", KeyType::String, pressure_solver_name(d.pressure_solver), "",
-      "\"mic\" (CG preconditioned by modified incomplete Cholesky MIC(0), warm-started), \"amg\" "
+      "\"auto\" (mic below 10000 fluid, wall and dummy particles, amg from there: the faster "
+      "of the two on either side), \"mic\" (CG preconditioned by modified incomplete Cholesky "
+      "MIC(0), warm-started), \"amg\" "
       "(CG preconditioned by smoothed-aggregation multigrid, warm-started), \"cg\" (CG "
       "preconditioned by Eigen's incomplete Cholesky, warm-started) or \"cholmod\" (sparse "
       "Cholesky)")
-      .choices = {"mic", "amg", "cg", "cholmod"};
+      .choices = {"auto", "mic", "amg", "cg", "cholmod"};
   add("pressure.cg_tolerance", KeyType::Number, d.cg_tolerance, "",
       "mic, amg, cg: relative residual tolerance (looser than 1e-2 is no pressure solve; tighter "
       "than "
@@ -1125,7 +1129,8 @@ SceneDesc to_scene_desc(const json& r) {
   d.surface_offset = r["pressure"]["surface_offset"];
   {
     const std::string solver = r["pressure"]["solver"];
-    d.pressure_solver = solver == "amg"   ? PressureSolverKind::Amg
+    d.pressure_solver = solver == "auto"  ? PressureSolverKind::Auto
+                        : solver == "amg" ? PressureSolverKind::Amg
                         : solver == "cg"  ? PressureSolverKind::Cg
                         : solver == "mic" ? PressureSolverKind::Mic
                                           : PressureSolverKind::Cholmod;

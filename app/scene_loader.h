@@ -124,4 +124,7 @@ std::string schema_markdown();
 // A resolved document -> SceneDesc (no validation beyond what resolve_scene did).
 SceneDesc to_scene_desc(const nlohmann::json& resolved);
 
+// The scene key pressure.solver's value for a solver kind ("auto", "mic", "amg", "cg", "cholmod").
+const char* pressure_solver_name(PressureSolverKind kind);
+
 }  // namespace slosh::app

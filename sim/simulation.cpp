@@ -309,13 +309,18 @@ struct Simulation::Impl {
   Workspace ws;
   std::vector<SolidCoupling> solids;       // each solid's model, state and scratch
   std::unique_ptr<PressureSolver> solver;  // and its reused preconditioner (checkpointed)
+  PressureSolverKind solver_kind = PressureSolverKind::Auto;
 
   explicit Impl(const SceneDesc& scene) : m(scene, st.particles) {
     const double margin = 4 * m.sc.l0;
     ws.nl.set_box(Eigen::Vector2d(-margin, -margin),
                   Eigen::Vector2d(m.layout.width + margin, m.layout.height + margin), m.kc.re,
                   m.kc_lap.re, m.sc.neighbour_skin * m.sc.l0);
-    solver = make_pressure_solver(m.sc.pressure_solver, m.sc.cg_tolerance, IcOrdering::Natural,
+    const auto& kind = st.particles.kind;
+    const auto ppe_particles = static_cast<std::size_t>(
+        std::count_if(kind.begin(), kind.end(), [](Kind k) { return k != Kind::Solid; }));
+    solver_kind = resolve_pressure_solver(m.sc.pressure_solver, ppe_particles);
+    solver = make_pressure_solver(solver_kind, m.sc.cg_tolerance, IcOrdering::Natural,
                                   m.sc.preconditioner_interval);
     // the solids' own contact with the tank's inner faces (loose pieces; solid_wall_contact.h)
     SolidWallContact walls;
@@ -417,6 +422,9 @@ long Simulation::steps() const {
 }
 long Simulation::neighbour_builds() const {
   return impl_->ws.nl.builds();
+}
+PressureSolverKind Simulation::pressure_solver() const {
+  return impl_->solver_kind;
 }
 double Simulation::roll_deg() const {
   return impl_->m.motion.theta(impl_->st.t) * 180.0 / M_PI;

@@ -53,7 +53,8 @@ class Simulation {
   double dt() const;  // the step the next step() will take
   long steps() const;
   long neighbour_builds() const;  // neighbour searches so far (the rest of the updates refreshed)
-  double roll_deg() const;        // at time()
+  PressureSolverKind pressure_solver() const;  // the scene's, "auto" resolved
+  double roll_deg() const;                     // at time()
   const ParticleState& state() const;
   const SceneDesc& scene() const;
   ParticleCounts counts() const;

@@ -34,7 +34,7 @@ struct SolidDesc {
 
 enum class TurbulenceModel { Laminar, Smagorinsky };
 enum class PressureSource { Density, Mixed };  // Eq. 8 | Eq. 34
-enum class PressureSolverKind { Cholmod, Cg, Amg, Mic };
+enum class PressureSolverKind { Cholmod, Cg, Amg, Mic, Auto };
 enum class SurfaceWaveStart { Shape, Velocity };
 
 struct SceneDesc {
@@ -97,11 +97,9 @@ struct SceneDesc {
   bool gradient_correction = true;
   // in l0: p = 0 lies this far outside the surface particles' centres (0: on them, Eq. 11)
   double surface_offset = 0.5;
-  // MIC(0)-CG ("mic"): fewer iterations than Eigen's incomplete Cholesky ("cg") and a cheaper
-  // factorisation (BENCHMARKS.md, speed-pressure). AMG-CG ("amg") needs fewer iterations still,
-  // which hardly grow with the resolution, but it is not the default: the free-decay period test
-  // (test_fluid_physics.cpp) moves with its round-off (docs/DESIGN.md)
-  PressureSolverKind pressure_solver = PressureSolverKind::Mic;
+  // "auto": MIC(0)-CG below kAmgFromParticles PPE particles, AMG-CG from there
+  // (resolve_pressure_solver, pressure_solver.h)
+  PressureSolverKind pressure_solver = PressureSolverKind::Auto;
   // at 1e-8 the tip's range at a fixed 1e-4 s lay 7 % off 1e-9 and 1e-10; at the adaptive step
   // 1e-9 to 1e-11 and CHOLMOD agree within 3 % (VALIDATION.md 'cg-tolerance')
   double cg_tolerance = 1e-8;

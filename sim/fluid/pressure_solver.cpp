@@ -199,8 +199,14 @@ class AmgSolver final : public PressureSolver {
 
 }  // namespace
 
+PressureSolverKind resolve_pressure_solver(PressureSolverKind kind, std::size_t ppe_particles) {
+  if (kind != PressureSolverKind::Auto) return kind;
+  return ppe_particles >= kAmgFromParticles ? PressureSolverKind::Amg : PressureSolverKind::Mic;
+}
+
 std::unique_ptr<PressureSolver> make_pressure_solver(PressureSolverKind kind, double cg_tolerance,
                                                      IcOrdering ordering, int interval) {
+  kind = resolve_pressure_solver(kind, 0);
   if (kind == PressureSolverKind::Amg) return std::make_unique<AmgSolver>(cg_tolerance, interval);
   if (kind == PressureSolverKind::Mic) return std::make_unique<MicSolver>(cg_tolerance, interval);
   if (kind == PressureSolverKind::Cg) {

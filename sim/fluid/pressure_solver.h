@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Sparse>
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +49,15 @@ class PressureSolver {
 // by column (pressure_poisson.h); it saves the minimum-degree ordering that Eigen would otherwise
 // recompute every step (the pattern changes with the neighbours).
 enum class IcOrdering { Natural, Amd };
+
+// Auto's choice by the PPE's particles (fluid, wall, dummy) at the start. MIC(0)-CG ("mic") needs
+// fewer iterations than Eigen's incomplete Cholesky ("cg") and a cheaper factorisation; AMG-CG's
+// iterations hardly grow with the resolution but each costs more: level with MIC(0) at l0 = 4 mm
+// of baffle_les (5,858 particles: 4.80 against 4.85 ms a step), faster from 2 mm on (20,168:
+// 27.5 against 32.2 ms; 75,567: 102 against 179 ms; BENCHMARKS.md, speed-pressure). The 4 mm
+// scenes keep MIC(0), whose round-off the free-decay test was measured with (docs/DESIGN.md).
+constexpr std::size_t kAmgFromParticles = 10000;
+PressureSolverKind resolve_pressure_solver(PressureSolverKind kind, std::size_t ppe_particles);
 
 // interval: the matrices solved with one preconditioner before it is built anew (the scene's
 // pressure.preconditioner_interval; 1: built for each). Between, the MIC(0) factor is carried row

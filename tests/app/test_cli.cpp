@@ -106,6 +106,19 @@ TEST_F(Cli, MissingSceneAndUnknownSetExitTwo) {
   EXPECT_NE(r.output.find("key \"time.end\""), std::string::npos) << r.output;
 }
 
+TEST_F(Cli, AutoPressureSolverTakesMultigridFromTenThousandParticles) {
+  const fs::path out = dir_ / "fine";
+  const Result r = slosh(
+      "run scenes/hydrostatic.json --set resolution.l0=0.002 --set time.end=0.001 --no-render "
+      "--out " +
+      quote(out.string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const json run = json::parse(read(out / "run.json"));
+  const long ppe = run["particles"]["fluid"].get<long>() + run["particles"]["wall"].get<long>();
+  EXPECT_GE(ppe, 10000);
+  EXPECT_EQ(run["pressure_solver"], "amg");
+}
+
 TEST_F(Cli, ShortHydrostaticRunWritesTheContract) {
   const fs::path out = dir_ / "run dir";
   const Result r =
@@ -117,6 +130,8 @@ TEST_F(Cli, ShortHydrostaticRunWritesTheContract) {
   EXPECT_EQ(run["status"], "ok");
   EXPECT_TRUE(run["version"].is_string());
   EXPECT_EQ(run["scene"]["name"], "hydrostatic");
+  EXPECT_EQ(run["scene"]["pressure"]["solver"], "auto");
+  EXPECT_EQ(run["pressure_solver"], "mic");  // 4 mm: under 10,000 PPE particles
   EXPECT_DOUBLE_EQ(run["scene"]["time"]["end"].get<double>(), 0.02);
   EXPECT_TRUE(run["scene"]["tank"]["motion"].is_null());
   EXPECT_EQ(run["scene"]["render"]["width"], 1280);  // defaults filled in

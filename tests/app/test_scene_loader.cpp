@@ -83,7 +83,7 @@ TEST_F(Loader, DefaultsFilledAndConsistentWithSceneDesc) {
   EXPECT_DOUBLE_EQ(r["turbulence"]["filter_width"].get<double>(), 1.0);
   EXPECT_EQ(r["pressure"]["source"], "density");
   EXPECT_DOUBLE_EQ(r["pressure"]["gamma"].get<double>(), 0.01);
-  EXPECT_EQ(r["pressure"]["solver"], "mic");
+  EXPECT_EQ(r["pressure"]["solver"], "auto");
   EXPECT_DOUBLE_EQ(r["pressure"]["cg_tolerance"].get<double>(), 1e-8);
   EXPECT_DOUBLE_EQ(r["collision"]["distance"].get<double>(), 0.5);
   EXPECT_DOUBLE_EQ(r["collision"]["restitution"].get<double>(), 0.2);
