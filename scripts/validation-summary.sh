@@ -3,7 +3,8 @@
 # measure each case of ../shared/VALIDATION.md: each reports its figure through
 # tests/validation_report.h into one file, and this script turns the lines into the table.
 # Runs the physics and unit tests of cases 1 and 4-8 and the `validation` label (2, 3, 9, 11-13);
-# about half an hour on two cores. Case 10 (convergence) is a study, not a test: its row says so.
+# about 80 min on two cores (the spacing test's 2 mm run alone takes about 70). Case 10's test
+# covers the spacing at 4 and 2 mm; the time step and the finer spacings are VALIDATION.md's study.
 #   bash scripts/validation-summary.sh [BUILD_DIR]     (default: build; BUILD_DIR must be built)
 #   JOBS=N   tests at a time (default 2)
 #   FAST=1   only the short tests, the table printed and not written (a check of this script)
@@ -48,7 +49,7 @@ table="$(
                                    END { print seen ? (bad ? "no" : "yes") : "" }' "$report")"
     if [ -z "$holds" ]; then
       if [ "$n" = 10 ]; then
-        measured="a study, not a test: VALIDATION.md, convergence"; holds="-"
+        measured="its test did not report; the study: VALIDATION.md, convergence"; holds="-"
       else
         measured="not measured (its test did not report)"; holds="no"
       fi

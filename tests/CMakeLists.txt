@@ -41,7 +41,8 @@ slosh_test_folder(validation SOURCES
   test_elastic_gate_validation.cpp
   test_fluid_validation.cpp
   test_roof_impact.cpp
-  LIBS slosh_app_lib)
+  test_spacing_validation.cpp
+  LIBS slosh_app_lib OpenMP::OpenMP_CXX)
 slosh_test_folder(app SOURCES
   test_bench_cli.cpp
   test_checkpoint.cpp
