@@ -2,7 +2,7 @@
 # The summary table of VALIDATION.md and README.md ("Status"), made by running the tests that
 # measure each case of ../shared/VALIDATION.md: each reports its figure through
 # tests/validation_report.h into one file, and this script turns the lines into the table.
-# Runs the physics and unit tests of cases 1 and 4-8 and the `validation` label (2, 3, 9, 11-13);
+# Runs the physics and unit tests of cases 1 and 4-8 and the `validation` label (2, 3, 9-13);
 # about 80 min on two cores (the spacing test's 2 mm run alone takes about 70). Case 10's test
 # covers the spacing at 4 and 2 mm; the time step and the finer spacings are VALIDATION.md's study.
 #   bash scripts/validation-summary.sh [BUILD_DIR]     (default: build; BUILD_DIR must be built)
