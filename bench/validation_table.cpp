@@ -2,7 +2,7 @@
 // files, each written as a table into VALIDATION.md at the repository root (between
 // <!-- study-NAME:begin/end --> markers) as soon as it finishes, with the command that made it.
 // Long: minutes per coupled run at l0 = 4 mm; the dam-break runs take seconds.
-//   slosh_validation_table --study baffle|les|ppe|convergence|damage|dambreak|all
+//   slosh_validation_table --study baffle|les|ppe|convergence|image|damage|dambreak|all
 //                          [--end S] [--start S] [--dt LIST] [--l0 LIST] [--jobs N]
 //                          [--threads N] [--out FILE]
 #include <omp.h>
@@ -565,6 +565,39 @@ void convergence_study(const Options& o) {
   write(o, section, heading, s.str());
 }
 
+// VALIDATION.md 10's spacings against the baffle's faces: at l0 = 3 mm the lattice cells the
+// 4 mm baffle holds make it 6 mm thick to the fluid (particle_setup.h); the same spacing with the
+// baffle 1 mm to the right makes it 3 mm thick; 4 mm is the exact image
+void image_study(const Options& o) {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> runs{
+      {"baffle_les.json", {}},
+      {"baffle_les.json", {"resolution.l0=0.003", "time.dt_max=0.00075"}},
+      {"baffle_les.json",
+       {"resolution.l0=0.003", "time.dt_max=0.00075", "solids.0.min=[0.305,0.0]",
+        "solids.0.max=[0.309,0.0574]"}}};
+  const std::vector<std::string> images{"4 mm (its own)", "6 mm, x = 0.303-0.309 m",
+                                        "3 mm, x = 0.306-0.309 m (the baffle at 0.305-0.309 m)"};
+  std::ostringstream s;
+  s << header(o,
+              "VALIDATION.md 10: the fluid's image of the 4 mm baffle (x = 0.304-0.308 m) at "
+              "l0 = 3 mm, whose cells do not hold its faces, against l0 = 4 mm, whose cells do.",
+              o.start)
+    << "| run | the baffle as the fluid sees it | tip at the roll's frequency (mm) | tip mean "
+       "(mm) | wave_right at the roll's frequency (mm) | wave_right mean (mm) | steps | wall (s) "
+       "| status |\n|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<std::size_t> order{1, 2, 0};
+  run_concurrently(runs, order, o, [&](std::size_t k, const StudyRun& r) {
+    const StudyMeasures m = measure(r, o.start);
+    s << "| " << r.label << " | " << images[k] << " | " << fmt("%.2f", 1e3 * m.tip_forced_amplitude)
+      << " | " << fmt("%.2f", 1e3 * m.tip_mean) << " | "
+      << fmt("%.2f", 1e3 * m.wave_forced_amplitude) << " | " << fmt("%.2f", 1e3 * m.wave_right_mean)
+      << " | " << r.steps << " | " << fmt("%.0f", r.wall_s) << " | " << status(r) << " |\n";
+    write(o, "image", "## The baffle's image at l0 = 3 mm (VALIDATION.md 10)",
+          s.str() + "\n(running)\n");
+  });
+  write(o, "image", "## The baffle's image at l0 = 3 mm (VALIDATION.md 10)", s.str());
+}
+
 void damage_study(const Options& o) {
   const StudyRun soft = run("baffle_damage.json", {}, o);
   const StudyRun stiff = run("baffle_les.json", {"solids.0.break_strain=0.05"}, o);
@@ -747,9 +780,11 @@ int main(int argc, char** argv) {
   std::string study = "all";
   int threads = 0;
   std::vector<std::string> dts;
-  app.add_option("--study", study, "baffle | les | ppe | convergence | damage | dambreak | all")
+  app.add_option("--study", study,
+                 "baffle | les | ppe | convergence | image | damage | dambreak | all")
       ->capture_default_str()
-      ->check(CLI::IsMember({"baffle", "les", "ppe", "convergence", "damage", "dambreak", "all"}));
+      ->check(CLI::IsMember(
+          {"baffle", "les", "ppe", "convergence", "image", "damage", "dambreak", "all"}));
   app.add_option("--end", o.end, "simulated seconds per run (s)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -812,6 +847,7 @@ int main(int argc, char** argv) {
     if (study == "ppe" || study == "all") ppe_study(o);
     if (study == "damage" || study == "all") damage_study(o);
     if (study == "convergence" || study == "all") convergence_study(o);
+    if (study == "image" || study == "all") image_study(o);
     if (study == "dambreak" || study == "all")
       dambreak_study(o, app.count("--l0") ? o.l0s : std::vector<double>{0.0073, 0.00365, 0.002});
   } catch (const std::exception& e) {
