@@ -457,8 +457,8 @@ std::string spacing_plot(const std::string& path, const std::string& heading,
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   slosh::render::write_line_plot(path, heading, "harmonic at the roll's frequency, and mean", "mm",
                                  "l0 (mm)", lines, 1000, 500);
-  return "\n![The roll's harmonic and the means of tip_dx and wave_right against l0, with the "
-         "fits from the three finest](" +
+  return "\n![The roll's harmonic and the means of tip_dx and wave_right against l0" +
+         std::string(n >= 3 ? ", with the fits from the three finest" : "") + "](" +
          std::filesystem::relative(path, doc_dir).string() + ")\n";
 }
 #endif
@@ -549,10 +549,12 @@ void convergence_study(const Options& o) {
   if (l0_rows.size() >= 2) s << spacing_table(o.l0s, l0_rows, ms, runs_done);
 #ifdef SLOSH_WITH_RENDER
   if (l0_rows.size() >= 2 && !o.convergence_plot.empty()) {
-    s << spacing_plot(o.convergence_plot,
-                      "Spacing (VALIDATION.md 10): baffle_les over " + fmt("%g", o.start) + "-" +
-                          fmt("%g", o.end) + " s; fits f = f0 + C l0^p from the three finest",
-                      o.l0s, l0_rows, ms, std::filesystem::path(o.out).parent_path());
+    s << spacing_plot(
+        o.convergence_plot,
+        "Spacing (VALIDATION.md 10): baffle_les over " + fmt("%g", o.start) + "-" +
+            fmt("%g", o.end) + " s" +
+            (l0_rows.size() >= 3 ? "; fits f = f0 + C l0^p from the three finest" : ""),
+        o.l0s, l0_rows, ms, std::filesystem::path(o.out).parent_path());
   }
 #endif
   s << "\nTip period against the roll's: ";
