@@ -313,7 +313,8 @@ std::string paths_section(Bench& b, const std::string& command) {
          "\"today\" adds `--set " +
          kTodayPaths[0] + " --set " + kTodayPaths[1] +
          "` (explicit solid sub-steps, Eigen's ICCG), \"default\" runs the scene as it is "
-         "(implicit solid, MIC(0)-CG), \"default + AMG\" adds `--set " +
+         "(implicit solid, the auto pressure solver: MIC(0)-CG below 10,000 particles, AMG-CG from "
+         "there), \"default + AMG\" adds `--set " +
          kAmg +
          "`; the rows of a spacing one after the other on the same "
          "binary; below 4 mm time.dt_max scales with l0 (0.5 ms at 2 mm). Particles: fluid + wall "
