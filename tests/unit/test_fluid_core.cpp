@@ -64,18 +64,24 @@ Lattice make_lattice(int m) {
   return l;
 }
 
-NeighbourList list_for(const Eigen::Matrix2Xd& x, double re, double re_lap) {
+NeighbourList list_for(const Eigen::Matrix2Xd& x, double re, double re_lap, double skin = 0) {
   NeighbourList nl;
-  nl.set_box(Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.1, 0.1), re, re_lap);
+  nl.set_box(Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.1, 0.1), re, re_lap, skin);
   nl.build(x);
   return nl;
 }
 
+// count particles scattered uniformly over [-0.05, 0.05]^2
+Eigen::Matrix2Xd random_cloud(std::mt19937& rng, int count) {
+  std::uniform_real_distribution<double> u(-0.05, 0.05);
+  Eigen::Matrix2Xd x(2, count);
+  for (int i = 0; i < count; ++i) x.col(i) = Eigen::Vector2d(u(rng), u(rng));
+  return x;
+}
+
 TEST(NeighbourList, MatchesBruteForce) {
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-0.05, 0.05);
-  Eigen::Matrix2Xd x(2, 600);
-  for (int i = 0; i < 600; ++i) x.col(i) = Eigen::Vector2d(u(rng), u(rng));
+  const Eigen::Matrix2Xd x = random_cloud(rng, 600);
   const double re = 2.1 * kL0, re_lap = 3.1 * kL0;
   const NeighbourList nl = list_for(x, re, re_lap);
   for (int i = 0; i < 600; ++i) {
@@ -97,14 +103,11 @@ TEST(NeighbourList, MatchesBruteForce) {
 // with its weights, sorted by j.
 TEST(NeighbourList, SkinKeepsTheListExactUntilAParticleMovedHalfOfIt) {
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-0.05, 0.05), step(-1, 1);
+  std::uniform_real_distribution<double> step(-1, 1);
   const int count = 500;
-  Eigen::Matrix2Xd x(2, count);
-  for (int i = 0; i < count; ++i) x.col(i) = Eigen::Vector2d(u(rng), u(rng));
+  Eigen::Matrix2Xd x = random_cloud(rng, count);
   const double re = 2.1 * kL0, re_lap = 3.1 * kL0, skin = 0.4 * kL0;
-  NeighbourList nl;
-  nl.set_box(Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.1, 0.1), re, re_lap, skin);
-  nl.build(x);
+  NeighbourList nl = list_for(x, re, re_lap, skin);
   const Eigen::Matrix2Xd x_built = x;
   auto expect_exact = [&](const char* when) {
     for (int i = 0; i < count; ++i) {
@@ -145,14 +148,11 @@ TEST(NeighbourList, SkinKeepsTheListExactUntilAParticleMovedHalfOfIt) {
 // in a collision correction): pairs of two unmoved particles are kept, the others recomputed.
 TEST(NeighbourList, EntriesAreBitwiseWhatThePositionsGive) {
   std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-0.05, 0.05), step(-1, 1);
+  std::uniform_real_distribution<double> step(-1, 1);
   const int count = 700;
-  Eigen::Matrix2Xd x(2, count);
-  for (int i = 0; i < count; ++i) x.col(i) = Eigen::Vector2d(u(rng), u(rng));
+  Eigen::Matrix2Xd x = random_cloud(rng, count);
   const double re = 2.1 * kL0, re_lap = 3.1 * kL0, skin = 0.5 * kL0;
-  NeighbourList nl;
-  nl.set_box(Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.1, 0.1), re, re_lap, skin);
-  nl.build(x);
+  NeighbourList nl = list_for(x, re, re_lap, skin);
   auto expect_exact = [&](const char* when) {
     std::size_t total = 0;
     for (int i = 0; i < count; ++i) {
@@ -190,14 +190,11 @@ TEST(NeighbourList, EntriesAreBitwiseWhatThePositionsGive) {
 // them, sorted, searched again only once a particle moved half the skin.
 TEST(NeighbourList, CandidatesHoldEveryPairWithinTheRadiusUntilAParticleMovedHalfTheSkin) {
   std::mt19937 rng(13);
-  std::uniform_real_distribution<double> u(-0.05, 0.05), step(-1, 1);
+  std::uniform_real_distribution<double> step(-1, 1);
   const int count = 400;
-  Eigen::Matrix2Xd x(2, count);
-  for (int i = 0; i < count; ++i) x.col(i) = Eigen::Vector2d(u(rng), u(rng));
+  Eigen::Matrix2Xd x = random_cloud(rng, count);
   const double re = 2.1 * kL0, re_lap = 3.1 * kL0, skin = 0.5 * kL0;
-  NeighbourList nl;
-  nl.set_box(Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.1, 0.1), re, re_lap, skin);
-  nl.build(x);
+  NeighbourList nl = list_for(x, re, re_lap, skin);
   const Eigen::Matrix2Xd x_built = x;
   auto expect_covered = [&](const char* when) {
     for (int i = 0; i < count; ++i) {
