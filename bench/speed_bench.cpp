@@ -8,7 +8,8 @@
 //   speed-tolerance the CG tolerance (1e-10, 1e-8, 1e-6) against the probes, ICCG, one thread
 //   speed-dambreak dam_break.json at l0 = 2 mm, fixed dt = 1e-4 s, one thread, fluid only
 //   speed-busy     the 4 mm default run with and without another two-thread slosh on the machine
-//   speed-demo     the demo (scenes/baffle_les.json, 6 s, frames and video), default threads
+//   speed-demo     the demo (scenes/baffle_les.json, 6 s, frames and video; and rendering off),
+//                  default threads
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -546,15 +547,25 @@ std::string demo_section(Bench& b, const std::string& command) {
   std::vector<std::string> sets;
   if (b.options().scale != 1) sets.push_back("time.end=" + Bench::fmt(6 * b.options().scale, 3));
   const Result demo = b.run("demo", "scenes/baffle_les.json", sets, 0, true);
+  // the same run without frames: the whole scene's own pace, later cycles included (the paths
+  // rows time the first half second from rest, where the steps are cheaper and longer)
+  const Result bare = b.run("demo-no-render", "scenes/baffle_les.json", sets, 0, false);
+  auto ms = [](const Result& r, const char* stage) { return Bench::fmt(r.ms_per_step(stage), 2); };
+  auto row = [&](const std::string& what, const Result& r) {
+    return "| " + what + " | " + Bench::fmt(r.simulated_s, 2) + " | " + std::to_string(r.steps) +
+           " | " + Bench::fmt(r.proc.wall_s, 1) + " | " + Bench::fmt(r.wall_per_simulated(), 1) +
+           " | " + ms(r, "pressure") + " | " + ms(r, "neighbours") + " | " + ms(r, "solid") +
+           " | " + Bench::fmt(r.proc.peak_mb, 0) + " |\n";
+  };
   return context("Written by bench/speed_bench.cpp:", command) +
          "The demo of `bash scripts/demo.sh` once built: `slosh run scenes/baffle_les.json` (" +
          Bench::fmt(6 * b.options().scale, 1) + " s of its 6 s" +
-         " at l0 = 4 mm, frames and video), default threads.\n\n"
-         "| simulated s | steps | wall s (whole process) | wall s per simulated s | peak MB |\n"
-         "|---|---|---|---|---|\n| " +
-         Bench::fmt(demo.simulated_s, 2) + " | " + std::to_string(demo.steps) + " | " +
-         Bench::fmt(demo.proc.wall_s, 1) + " | " + Bench::fmt(demo.wall_per_simulated(), 1) +
-         " | " + Bench::fmt(demo.proc.peak_mb, 0) + " |\n";
+         " at l0 = 4 mm), default threads, with frames and video and with `--no-render`; stage "
+         "ms per step from run.json.\n\n"
+         "| run | simulated s | steps | wall s (whole process) | wall s per simulated s | "
+         "pressure ms | neighbours ms | solid ms | peak MB |\n"
+         "|---|---|---|---|---|---|---|---|---|\n" +
+         row("frames and video", demo) + row("rendering off", bare);
 }
 
 const char* kUsage =

@@ -2,7 +2,7 @@
 // files, each written as a table into VALIDATION.md at the repository root (between
 // <!-- study-NAME:begin/end --> markers) as soon as it finishes, with the command that made it.
 // Long: minutes per coupled run at l0 = 4 mm; the dam-break runs take seconds.
-//   slosh_validation_table --study baffle|les|ppe|convergence|image|damage|dambreak|all
+//   slosh_validation_table --study baffle|les|ppe|convergence|image|causes|load|damage|dambreak|all
 //                          [--end S] [--start S] [--dt LIST] [--l0 LIST] [--jobs N]
 //                          [--threads N] [--out FILE]
 #include <omp.h>
@@ -567,37 +567,159 @@ void convergence_study(const Options& o) {
   write(o, section, heading, s.str());
 }
 
+// One run of baffle_les.json with its own overrides, and what it varies (a table column).
+struct Variant {
+  std::vector<std::string> sets;
+  std::string what;
+};
+
+// One row per variant: the roll's harmonic and the means of tip_dx and wave_right, and where
+// reference >= 0 the two harmonics against that variant's. Runs the variants in order.
+void variant_study(const Options& o, const std::string& name, const std::string& heading,
+                   const std::string& context, const std::string& what_head,
+                   const std::vector<Variant>& variants, const std::vector<std::size_t>& order,
+                   int reference) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> runs;
+  for (const auto& v : variants) runs.push_back({"baffle_les.json", v.sets});
+  const bool against = reference >= 0;
+  const std::string ref_name = against ? variants[static_cast<std::size_t>(reference)].what : "";
+  std::vector<StudyMeasures> ms(runs.size());
+  std::vector<StudyRun> done(runs.size());
+  std::vector<bool> finished(runs.size(), false);
+  auto table = [&] {
+    std::ostringstream s;
+    s << header(o, context, o.start) << "| run | " << what_head
+      << " | tip at the roll's frequency (mm) | tip mean (mm) | wave_right at the roll's "
+         "frequency (mm) | wave_right mean (mm) | "
+      << (against ? "tip, wave_right harmonics against the reference (%) | " : "")
+      << "steps | wall (s) | status |\n|---|---|---|---|---|---|" << (against ? "---|" : "")
+      << "---|---|---|\n";
+    const bool ref_done = against && finished[static_cast<std::size_t>(reference)];
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (!finished[k]) continue;
+      const StudyMeasures& m = ms[k];
+      s << "| " << done[k].label << " | " << variants[k].what << " | "
+        << fmt("%.2f", 1e3 * m.tip_forced_amplitude) << " | " << fmt("%.2f", 1e3 * m.tip_mean)
+        << " | " << fmt("%.2f", 1e3 * m.wave_forced_amplitude) << " | "
+        << fmt("%.2f", 1e3 * m.wave_right_mean) << " | ";
+      if (against) {
+        const StudyMeasures& r = ms[static_cast<std::size_t>(reference)];
+        s << (static_cast<int>(k) == reference ? std::string("reference")
+              : ref_done
+                  ? fmt("%+.1f", change(m.tip_forced_amplitude, r.tip_forced_amplitude)) + ", " +
+                        fmt("%+.1f", change(m.wave_forced_amplitude, r.wave_forced_amplitude))
+                  : std::string(""))
+          << " | ";
+      }
+      s << done[k].steps << " | " << fmt("%.0f", done[k].wall_s) << " | " << status(done[k])
+        << " |\n";
+    }
+    if (against) s << "\nReference: " << ref_name << ".\n";
+    return s.str();
+  };
+  run_concurrently(runs, order, o, [&](std::size_t k, const StudyRun& r) {
+    ms[k] = measure(r, o.start);
+    done[k] = r;
+    finished[k] = true;
+    write(o, name, heading, table() + "\n(running)\n");
+  });
+  write(o, name, heading, table());
+}
+
 // VALIDATION.md 10's spacings against the baffle's faces: at l0 = 3 mm the lattice cells the
 // 4 mm baffle holds make it 6 mm thick to the fluid (particle_setup.h); the same spacing with the
 // baffle 1 mm to the right makes it 3 mm thick; 4 mm is the exact image
 void image_study(const Options& o) {
-  const std::vector<std::pair<std::string, std::vector<std::string>>> runs{
-      {"baffle_les.json", {}},
-      {"baffle_les.json", {"resolution.l0=0.003", "time.dt_max=0.00075"}},
-      {"baffle_les.json",
-       {"resolution.l0=0.003", "time.dt_max=0.00075", "solids.0.min=[0.305,0.0]",
-        "solids.0.max=[0.309,0.0574]"}}};
-  const std::vector<std::string> images{"4 mm (its own)", "6 mm, x = 0.303-0.309 m",
-                                        "3 mm, x = 0.306-0.309 m (the baffle at 0.305-0.309 m)"};
+  const std::vector<std::string> l0_3mm{"resolution.l0=0.003", "time.dt_max=0.00075"};
+  std::vector<std::string> moved = l0_3mm;
+  moved.insert(moved.end(), {"solids.0.min=[0.305,0.0]", "solids.0.max=[0.309,0.0574]"});
+  variant_study(o, "image", "## The baffle's image at l0 = 3 mm (VALIDATION.md 10)",
+                "VALIDATION.md 10: the fluid's image of the 4 mm baffle (x = 0.304-0.308 m) at "
+                "l0 = 3 mm, whose cells do not hold its faces, against l0 = 4 mm, whose cells do.",
+                "the baffle as the fluid sees it",
+                {{{}, "4 mm (its own)"},
+                 {l0_3mm, "6 mm, x = 0.303-0.309 m"},
+                 {moved, "3 mm, x = 0.306-0.309 m (the baffle at 0.305-0.309 m)"}},
+                {1, 2, 0}, -1);
+}
+
+// VALIDATION.md 10 at 4 against 2 mm: what of the difference the solid's particles (4 and 8
+// across at l0 / 4) and the collision distance (0.7 l0) carry, each changed alone at one spacing
+void causes_study(const Options& o) {
+  const std::vector<std::string> l0_2mm{"resolution.l0=0.002", "time.dt_max=0.0005"};
+  std::vector<std::string> coarse_solid = l0_2mm;
+  coarse_solid.push_back("solids.0.spacing_ratio=0.5");
+  variant_study(
+      o, "causes", "## Why 4 and 2 mm differ (VALIDATION.md 10)",
+      "VALIDATION.md 10: baffle_les at l0 = 4 and 2 mm with one thing changed at a time: the "
+      "solid's particles (solids.0.spacing_ratio: 4 across the 4 mm baffle at 4 mm, 8 at 2 mm) "
+      "and the collision distance (collision.distance = 0.7 l0: 2.8 mm at 4 mm, 1.4 mm at 2 mm; "
+      "0.35 l0 at 4 mm blows up at t = 2.0 s). The fluid sees the baffle exactly at both.",
+      "what differs",
+      {{{}, "4 mm: solid 4 across, collision 2.8 mm"},
+       {{"solids.0.spacing_ratio=0.125"}, "4 mm, solid 8 across (as at 2 mm)"},
+       {{"collision.distance=0.5"}, "4 mm, collision 2.0 mm"},
+       {l0_2mm, "2 mm: solid 8 across, collision 1.4 mm"},
+       {coarse_solid, "2 mm, solid 4 across (as at 4 mm)"}},
+      {4, 3, 1, 2, 0}, 3);
+}
+
+// The static tip deflection of a bottom-clamped cantilever of height L (plane strain E', second
+// moment t^3 / 12 per unit depth) under the net hydrostatic load of two still levels h_left >
+// h_right on its two faces: sum over the load's height of q(s) s^2 (3 L - s) / (6 E' I).
+double hydrostatic_tip_deflection(const slosh::SceneDesc& d) {
+  const slosh::SolidDesc& b = d.solids.at(0);
+  double h_left = 0, h_right = 0;
+  for (const auto& blk : d.fluid_blocks) {
+    if (blk.max.x() <= b.rect.min.x()) h_left = std::max(h_left, blk.max.y());
+    if (blk.min.x() >= b.rect.max.x()) h_right = std::max(h_right, blk.max.y());
+  }
+  const double L = b.rect.max.y() - b.rect.min.y(), t = b.rect.max.x() - b.rect.min.x();
+  const double ei = b.youngs_modulus / (1 - b.poisson_ratio * b.poisson_ratio) * t * t * t / 12;
+  const double rho_g = d.density * d.gravity;
+  const int n = 20000;
+  double sum = 0;
+  for (int k = 0; k < n; ++k) {
+    const double s = (k + 0.5) * L / n, y = b.rect.min.y() + s;
+    const double q = rho_g * (std::max(0.0, h_left - y) - std::max(0.0, h_right - y));
+    sum += q * s * s * (3 * L - s) / 6 * (L / n);
+  }
+  return sum / ei;
+}
+
+// VALIDATION.md 10: the pressure load a baffle takes from the fluid, statically, at each spacing:
+// scenes/baffle_hydrostatic.json, its tip at rest (the mean over the run's second half) against
+// beam theory under the hydrostatic levels
+void load_study(const Options& options) {
+  Options o = options;
+  o.end = 0.6;  // s: the damped baffle is at rest from about 0.3 s on
   std::ostringstream s;
   s << header(o,
-              "VALIDATION.md 10: the fluid's image of the 4 mm baffle (x = 0.304-0.308 m) at "
-              "l0 = 3 mm, whose cells do not hold its faces, against l0 = 4 mm, whose cells do.",
-              o.start)
-    << "| run | the baffle as the fluid sees it | tip at the roll's frequency (mm) | tip mean "
-       "(mm) | wave_right at the roll's frequency (mm) | wave_right mean (mm) | steps | wall (s) "
-       "| status |\n|---|---|---|---|---|---|---|---|---|\n";
-  std::vector<std::size_t> order{1, 2, 0};
-  run_concurrently(runs, order, o, [&](std::size_t k, const StudyRun& r) {
-    const StudyMeasures m = measure(r, o.start);
-    s << "| " << r.label << " | " << images[k] << " | " << fmt("%.2f", 1e3 * m.tip_forced_amplitude)
-      << " | " << fmt("%.2f", 1e3 * m.tip_mean) << " | "
-      << fmt("%.2f", 1e3 * m.wave_forced_amplitude) << " | " << fmt("%.2f", 1e3 * m.wave_right_mean)
-      << " | " << r.steps << " | " << fmt("%.0f", r.wall_s) << " | " << status(r) << " |\n";
-    write(o, "image", "## The baffle's image at l0 = 3 mm (VALIDATION.md 10)",
+              "VALIDATION.md 10: the static load on a baffle (scenes/baffle_hydrostatic.json: "
+              "4 x 160 mm, E = 400 MPa, oil 0.12 m deep on its left and 0.08 m on its right, "
+              "so its lower half is wetted on both faces and 40 mm above that on the left "
+              "only), its tip at rest against beam theory (plane strain).",
+              -1)
+    << "| l0 (mm) | baffle across the fluid's lattice | tip at rest (mm; mean over the second "
+       "half) "
+       "| beam theory (mm) | difference (%) | steps | wall (s) | status |\n"
+       "|---|---|---|---|---|---|---|---|\n";
+  for (double l0 : o.l0s) {
+    const std::vector<std::string> sets{"resolution.l0=" + fmt("%g", l0),
+                                        "time.dt_max=" + fmt("%g", 0.25 * l0)};
+    const StudyRun r = run("baffle_hydrostatic.json", sets, o);
+    const slosh::SceneDesc d = slosh::app::load_scene(scene("baffle_hydrostatic.json"), sets).desc;
+    const double theory = hydrostatic_tip_deflection(d);
+    const double at_rest = slosh::mean(r.tip_dx.after(0.5 * r.simulated_s));
+    const auto& b = d.solids.at(0).rect;
+    s << "| " << fmt("%g", 1e3 * l0) << " | " << fmt("%.0f", (b.max.x() - b.min.x()) / l0) << " | "
+      << fmt("%.3f", 1e3 * at_rest) << " | " << fmt("%.3f", 1e3 * theory) << " | "
+      << fmt("%+.1f", change(at_rest, theory)) << " | " << r.steps << " | " << fmt("%.0f", r.wall_s)
+      << " | " << status(r) << " |\n";
+    write(o, "load", "## The static load on a baffle (VALIDATION.md 10)",
           s.str() + "\n(running)\n");
-  });
-  write(o, "image", "## The baffle's image at l0 = 3 mm (VALIDATION.md 10)", s.str());
+  }
+  write(o, "load", "## The static load on a baffle (VALIDATION.md 10)", s.str());
 }
 
 void damage_study(const Options& o) {
@@ -782,11 +904,12 @@ int main(int argc, char** argv) {
   std::string study = "all";
   int threads = 0;
   std::vector<std::string> dts;
-  app.add_option("--study", study,
-                 "baffle | les | ppe | convergence | image | damage | dambreak | all")
+  app.add_option(
+         "--study", study,
+         "baffle | les | ppe | convergence | image | causes | load | damage | dambreak | all")
       ->capture_default_str()
-      ->check(CLI::IsMember(
-          {"baffle", "les", "ppe", "convergence", "image", "damage", "dambreak", "all"}));
+      ->check(CLI::IsMember({"baffle", "les", "ppe", "convergence", "image", "causes", "load",
+                             "damage", "dambreak", "all"}));
   app.add_option("--end", o.end, "simulated seconds per run (s)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -801,9 +924,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--dt", dts,
                  "convergence: time steps, 'adaptive' or seconds [adaptive 5e-4 2.5e-4]");
-  app.add_option("--l0", o.l0s,
-                 "convergence: spacings (m); a single one: no spacing rows; dambreak: spacings, "
-                 "the two finest also in the plot [0.0073 0.00365 0.002: L/20, L/40, L/73]")
+  app.add_option(
+         "--l0", o.l0s,
+         "convergence, load: spacings (m); a single one: no spacing rows; dambreak: spacings, "
+         "the two finest also in the plot [0.0073 0.00365 0.002: L/20, L/40, L/73]")
       ->capture_default_str();
   app.add_option("--threads,-j", threads, "OpenMP threads (default: all cores)")
       ->check(CLI::PositiveNumber);
@@ -850,6 +974,8 @@ int main(int argc, char** argv) {
     if (study == "damage" || study == "all") damage_study(o);
     if (study == "convergence" || study == "all") convergence_study(o);
     if (study == "image" || study == "all") image_study(o);
+    if (study == "causes" || study == "all") causes_study(o);
+    if (study == "load" || study == "all") load_study(o);
     if (study == "dambreak" || study == "all")
       dambreak_study(o, app.count("--l0") ? o.l0s : std::vector<double>{0.0073, 0.00365, 0.002});
   } catch (const std::exception& e) {
