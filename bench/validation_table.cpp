@@ -585,7 +585,7 @@ void variant_study(const Options& o, const std::string& name, const std::string&
   const std::string ref_name = against ? variants[static_cast<std::size_t>(reference)].what : "";
   std::vector<StudyMeasures> ms(runs.size());
   std::vector<StudyRun> done(runs.size());
-  std::vector<bool> finished(runs.size(), false);
+  std::size_t reported = 0;  // runs 0..reported-1 have finished (run_concurrently's order)
   auto table = [&] {
     std::ostringstream s;
     s << header(o, context, o.start) << "| run | " << what_head
@@ -594,9 +594,8 @@ void variant_study(const Options& o, const std::string& name, const std::string&
       << (against ? "tip, wave_right harmonics against the reference (%) | " : "")
       << "steps | wall (s) | status |\n|---|---|---|---|---|---|" << (against ? "---|" : "")
       << "---|---|---|\n";
-    const bool ref_done = against && finished[static_cast<std::size_t>(reference)];
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      if (!finished[k]) continue;
+    const bool ref_done = against && static_cast<std::size_t>(reference) < reported;
+    for (std::size_t k = 0; k < reported; ++k) {
       const StudyMeasures& m = ms[k];
       s << "| " << done[k].label << " | " << variants[k].what << " | "
         << fmt("%.2f", 1e3 * m.tip_forced_amplitude) << " | " << fmt("%.2f", 1e3 * m.tip_mean)
@@ -620,7 +619,7 @@ void variant_study(const Options& o, const std::string& name, const std::string&
   run_concurrently(runs, order, o, [&](std::size_t k, const StudyRun& r) {
     ms[k] = measure(r, o.start);
     done[k] = r;
-    finished[k] = true;
+    reported = k + 1;
     write(o, name, heading, table() + "\n(running)\n");
   });
   write(o, name, heading, table());
@@ -693,25 +692,31 @@ double hydrostatic_tip_deflection(const slosh::SceneDesc& d) {
 void load_study(const Options& options) {
   Options o = options;
   o.end = 0.6;  // s: the damped baffle is at rest from about 0.3 s on
+  const std::string file = "baffle_hydrostatic.json";
+  // the geometry and the levels do not change with l0: one beam-theory value for every row
+  const slosh::SceneDesc base = slosh::app::load_scene(scene(file)).desc;
+  const slosh::Rect& b = base.solids.at(0).rect;
+  const double theory = hydrostatic_tip_deflection(base);
   std::ostringstream s;
   s << header(o,
-              "VALIDATION.md 10: the static load on a baffle (scenes/baffle_hydrostatic.json: "
-              "4 x 160 mm, E = 400 MPa, oil 0.12 m deep on its left and 0.08 m on its right, "
-              "so its lower half is wetted on both faces and 40 mm above that on the left "
-              "only), its tip at rest against beam theory (plane strain).",
+              "VALIDATION.md 10: the static load on a baffle (scenes/" + file + ": " +
+                  fmt("%g", 1e3 * (b.max.x() - b.min.x())) + " x " +
+                  fmt("%g", 1e3 * (b.max.y() - b.min.y())) +
+                  " mm, E = " + fmt("%g", 1e-6 * base.solids.at(0).youngs_modulus) +
+                  " MPa, wetted on both faces up to the lower level and on the left one above "
+                  "it), its tip at rest against beam theory (plane strain).",
               -1)
     << "| l0 (mm) | baffle across the fluid's lattice | tip at rest (mm; mean over the second "
        "half) "
        "| beam theory (mm) | difference (%) | steps | wall (s) | status |\n"
        "|---|---|---|---|---|---|---|---|\n";
   for (double l0 : o.l0s) {
-    const std::vector<std::string> sets{"resolution.l0=" + fmt("%g", l0),
-                                        "time.dt_max=" + fmt("%g", 0.25 * l0)};
-    const StudyRun r = run("baffle_hydrostatic.json", sets, o);
-    const slosh::SceneDesc d = slosh::app::load_scene(scene("baffle_hydrostatic.json"), sets).desc;
-    const double theory = hydrostatic_tip_deflection(d);
+    // dt_max scales with l0, as in the convergence study
+    const StudyRun r = run(
+        file,
+        {"resolution.l0=" + fmt("%g", l0), "time.dt_max=" + fmt("%g", base.dt_max * l0 / base.l0)},
+        o);
     const double at_rest = slosh::mean(r.tip_dx.after(0.5 * r.simulated_s));
-    const auto& b = d.solids.at(0).rect;
     s << "| " << fmt("%g", 1e3 * l0) << " | " << fmt("%.0f", (b.max.x() - b.min.x()) / l0) << " | "
       << fmt("%.3f", 1e3 * at_rest) << " | " << fmt("%.3f", 1e3 * theory) << " | "
       << fmt("%+.1f", change(at_rest, theory)) << " | " << r.steps << " | " << fmt("%.0f", r.wall_s)
